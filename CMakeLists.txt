@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(knudsen VERSION 0.1.0 LANGUAGES CXX)
+
+# Kinetic theory of rapid granular flows: closures (theory/), a boundary-value solver (bvp/),
+# an event-driven MD engine (md/), and their comparison (compare/), with the `knudsen` CLI on top.
+# Dependency order inside the project: common <- theory <- bvp <- compare <- cli, common <- md <- compare.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# ISO C++ (not gnu++): this also turns off floating-point contraction (FMA), so results do not
+# depend on which instructions the compiler happens to choose.
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The project's libraries are shared so that closures, radial distribution functions and other
+# run-time-selectable models register themselves from their own source file (a static archive
+# would drop an object file nobody references).
+set(BUILD_SHARED_LIBS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+
+option(KNUDSEN_WERROR "Treat warnings in the project's own code as errors" OFF)
+option(KNUDSEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(KNUDSEN_BUILD_BENCHMARKS "Build the benchmarks in bench/ (needs Google Benchmark)" ON)
+
+include(cmake/KnudsenWarnings.cmake)
+
+# ---- third-party dependencies (all Debian packages; see README) ----
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+find_package(doctest REQUIRED)
+
+enable_testing()
+
+add_subdirectory(common)
+add_subdirectory(theory)
+add_subdirectory(bvp)
+add_subdirectory(md)
+add_subdirectory(compare)
+add_subdirectory(cli)
+add_subdirectory(tests)
+if(KNUDSEN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

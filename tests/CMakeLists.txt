@@ -1,0 +1,20 @@
+# tests/: doctest unit tests (one executable per library) and end-to-end CLI tests, all under CTest.
+include(doctest)
+
+function(knudsen_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} main.cpp ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE doctest::doctest knudsen_warnings ${ARG_DEPENDS})
+  doctest_discover_tests(${name} ADD_LABELS 1 PROPERTIES TIMEOUT 600)
+endfunction()
+
+knudsen_add_test(test_common SOURCES common/test_csv.cpp common/test_atomic_file.cpp
+                 DEPENDS knudsen::common)
+knudsen_add_test(test_theory SOURCES theory/test_radial_distribution.cpp theory/test_closures.cpp
+                 DEPENDS knudsen::theory)
+knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp
+                 DEPENDS knudsen::compare)
+
+# End-to-end: the knudsen executable on files, checked by a shell script.
+add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TARGET_FILE:knudsen>
+                               ${PROJECT_SOURCE_DIR})
