@@ -12,9 +12,12 @@ knudsen_add_test(test_common SOURCES common/test_csv.cpp common/test_atomic_file
                  DEPENDS knudsen::common)
 knudsen_add_test(test_theory SOURCES theory/test_radial_distribution.cpp theory/test_closures.cpp
                  DEPENDS knudsen::theory)
-knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp
-                 DEPENDS knudsen::compare)
+knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp compare/test_knudsen_layer.cpp
+                 DEPENDS knudsen::compare knudsen::common)
+target_compile_definitions(test_compare PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # End-to-end: the knudsen executable on files, checked by a shell script.
 add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TARGET_FILE:knudsen>
                                ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_layer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_layer.sh $<TARGET_FILE:knudsen>
+                                ${PROJECT_SOURCE_DIR})

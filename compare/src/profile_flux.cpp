@@ -11,29 +11,46 @@
 
 namespace knudsen::compare {
 
-std::vector<double> derivative(const std::vector<double>& x, const std::vector<double>& y) {
+DerivativeStencil derivative_stencil(const std::vector<double>& x, std::size_t i) {
   const std::size_t n = x.size();
-  if (n < 3 || y.size() != n) throw std::invalid_argument("derivative: needs 3 or more points");
-  std::vector<double> dy(n);
-  for (std::size_t i = 1; i + 1 < n; ++i) {  // centred: nodes i−1, i, i+1
-    const double h1 = x[i] - x[i - 1];
-    const double h2 = x[i + 1] - x[i];
-    dy[i] = -h2 / (h1 * (h1 + h2)) * y[i - 1] + (h2 - h1) / (h1 * h2) * y[i] +
-            h1 / (h2 * (h1 + h2)) * y[i + 1];
+  if (n < 3 || i >= n) throw std::invalid_argument("derivative_stencil: needs 3 or more points");
+  const std::size_t first = i == 0 ? 0 : (i + 1 == n ? n - 3 : i - 1);
+  const double h1 = x[first + 1] - x[first];
+  const double h2 = x[first + 2] - x[first + 1];
+  if (i == first) {  // left end
+    return {first,
+            {-(2.0 * h1 + h2) / (h1 * (h1 + h2)), (h1 + h2) / (h1 * h2), -h1 / (h2 * (h1 + h2))}};
   }
-  {  // left end, one-sided: nodes 0, 1, 2
-    const double h1 = x[1] - x[0];
-    const double h2 = x[2] - x[1];
-    dy[0] = -(2.0 * h1 + h2) / (h1 * (h1 + h2)) * y[0] + (h1 + h2) / (h1 * h2) * y[1] -
-            h1 / (h2 * (h1 + h2)) * y[2];
+  if (i == first + 1) {  // centred
+    return {first, {-h2 / (h1 * (h1 + h2)), (h2 - h1) / (h1 * h2), h1 / (h2 * (h1 + h2))}};
   }
-  {  // right end, one-sided: nodes n−3, n−2, n−1
-    const double h1 = x[n - 2] - x[n - 3];
-    const double h2 = x[n - 1] - x[n - 2];
-    dy[n - 1] = h2 / (h1 * (h1 + h2)) * y[n - 3] - (h1 + h2) / (h1 * h2) * y[n - 2] +
-                (h1 + 2.0 * h2) / (h2 * (h1 + h2)) * y[n - 1];
+  return {first,
+          {h2 / (h1 * (h1 + h2)), -(h1 + h2) / (h1 * h2),  // right end
+           (h1 + 2.0 * h2) / (h2 * (h1 + h2))}};
+}
+
+std::vector<double> derivative(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() < 3 || y.size() != x.size()) {
+    throw std::invalid_argument("derivative: needs 3 or more points");
+  }
+  std::vector<double> dy(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const DerivativeStencil s = derivative_stencil(x, i);
+    dy[i] = s.weight[0] * y[s.first] + s.weight[1] * y[s.first + 1] + s.weight[2] * y[s.first + 2];
   }
   return dy;
+}
+
+std::vector<double> derivative_standard_error(const std::vector<double>& x,
+                                              const std::vector<double>& sigma) {
+  std::vector<double> se(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const DerivativeStencil s = derivative_stencil(x, i);
+    double variance = 0.0;
+    for (int k = 0; k < 3; ++k) variance += std::pow(s.weight[k] * sigma[s.first + k], 2);
+    se[i] = std::sqrt(variance);
+  }
+  return se;
 }
 
 Profile profile_from_table(const Table& table) {
@@ -42,6 +59,9 @@ Profile profile_from_table(const Table& table) {
   p.nu = table.column("nu");
   p.T = table.column("T");
   if (table.has("q")) p.q = table.column("q");
+  if (table.has("nu_se")) p.nu_se = table.column("nu_se");
+  if (table.has("T_se")) p.T_se = table.column("T_se");
+  if (table.has("q_se")) p.q_se = table.column("q_se");
   if (table.rows() < 3) {
     throw InputError(
         fmt::format("{}: {} data rows; at least 3 are needed for second-order "
@@ -61,6 +81,12 @@ Profile profile_from_table(const Table& table) {
     }
     if (!(p.T[i] > 0.0)) {
       throw InputError(fmt::format("{}: T = {} must be positive", table.where(i, "T"), p.T[i]));
+    }
+    for (const char* name : {"nu_se", "T_se", "q_se"}) {
+      if (table.has(name) && !(table.column(name)[i] >= 0.0)) {
+        throw InputError(fmt::format("{}: a standard error must be non-negative, got {}",
+                                     table.where(i, name), table.column(name)[i]));
+      }
     }
   }
   return p;

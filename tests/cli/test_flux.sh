@@ -1,15 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end checks of `knudsen flux`: the happy path, and for each kind of bad input a non-zero
 # exit, a message naming the file, line and column (or the parameter), and no output file.
-set -u
-knudsen=$1
-source_dir=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-sample=$source_dir/examples/profiles/sample-jenkins-e1-ratio2.csv
+source "$(dirname "$0")/common.sh" "$@"
 
 # --- happy path: stdout and -o give the same table; the header names every column
 "$knudsen" flux --theory jenkins --e 1 --L-over-d 35 --input "$sample" > "$work/stdout.csv" || fail "flux on the sample failed"
@@ -68,8 +60,4 @@ echo "precious" > "$work/keep.csv"
 "$knudsen" flux --theory jenkins --e 1 --L-over-d 35 --input "$work/nan.csv" -o "$work/keep.csv" 2>/dev/null
 [ "$(cat "$work/keep.csv")" = "precious" ] || fail "a failed run damaged an existing output file"
 
-if [ $failures -ne 0 ]; then
-  echo "$failures check(s) failed"
-  exit 1
-fi
-echo "all knudsen flux checks passed"
+finish "knudsen flux"

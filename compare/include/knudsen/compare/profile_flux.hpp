@@ -11,21 +11,36 @@
 
 namespace knudsen::compare {
 
-// dy/dx on a strictly increasing, possibly non-uniform grid, second order everywhere: the
-// derivative of the three-point Lagrange interpolant, centred in the interior and one-sided at
-// the two ends. Exact for quadratics. Needs at least 3 points.
-std::vector<double> derivative(const std::vector<double>& x, const std::vector<double>& y);
+// The weights of dy/dx at node i on a strictly increasing, possibly non-uniform grid, second
+// order everywhere: the derivative of the three-point Lagrange interpolant through nodes
+// first, first + 1, first + 2 — centred (first = i − 1) in the interior, one-sided at the ends.
+struct DerivativeStencil {
+  std::size_t first;
+  double weight[3];
+};
+DerivativeStencil derivative_stencil(const std::vector<double>& x, std::size_t i);
 
-// A measured profile: x in units of L, ν, T in units of T_C, and the measured heat flux if known.
+// dy/dx at every node with derivative_stencil. Exact for quadratics. Needs at least 3 points.
+std::vector<double> derivative(const std::vector<double>& x, const std::vector<double>& y);
+// The standard error of that dy/dx when the y_i carry independent standard errors sigma_i.
+std::vector<double> derivative_standard_error(const std::vector<double>& x,
+                                              const std::vector<double>& sigma);
+
+// A measured profile: x in units of L, ν, T in units of T_C, the measured heat flux if known,
+// and the standard errors of each where the source gives them (columns nu_se, T_se, q_se).
 struct Profile {
   std::vector<double> x;
   std::vector<double> nu;
   std::vector<double> T;
   std::optional<std::vector<double>> q;
+  std::optional<std::vector<double>> nu_se;
+  std::optional<std::vector<double>> T_se;
+  std::optional<std::vector<double>> q_se;
 };
 
-// Reads columns x, nu, T (and q if present) and checks them: at least 3 rows, x strictly
-// increasing, 0 < ν ≤ 0.64, T > 0. InputError naming the file, line and column otherwise.
+// Reads columns x, nu, T (and q, nu_se, T_se, q_se if present) and checks them: at least 3 rows,
+// x strictly increasing, 0 < ν ≤ 0.64, T > 0, standard errors ≥ 0. InputError naming the file,
+// line and column otherwise.
 Profile profile_from_table(const Table& table);
 
 struct TheoryFlux {

@@ -1,0 +1,479 @@
+#include "knudsen/compare/knudsen_layer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "knudsen/common/error.hpp"
+
+namespace knudsen::compare {
+
+namespace {
+
+double median(std::vector<double> values) {
+  if (values.empty()) throw std::logic_error("median of nothing");
+  const std::size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  const double upper = values[mid];
+  if (values.size() % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + mid));
+}
+
+// Distances from the wall, ascending, with ν at each: the profile seen from one wall.
+struct FromWall {
+  std::vector<double> s;
+  std::vector<double> nu;
+};
+
+FromWall from_wall(const std::vector<double>& x, const std::vector<double>& nu, Wall wall) {
+  FromWall f{x, nu};
+  if (wall == Wall::hot) {
+    for (double& xi : f.s) xi = 1.0 - xi;
+    std::reverse(f.s.begin(), f.s.end());
+    std::reverse(f.nu.begin(), f.nu.end());
+  }
+  return f;
+}
+
+// ∫ν ds from the wall to s_k for each point k (ν held at ν_0 between the wall and s_0,
+// linear between points).
+std::vector<double> cumulative_solids(const FromWall& f) {
+  std::vector<double> cumulative(f.s.size());
+  cumulative[0] = f.nu[0] * f.s[0];
+  for (std::size_t k = 1; k < f.s.size(); ++k) {
+    cumulative[k] = cumulative[k - 1] + 0.5 * (f.nu[k - 1] + f.nu[k]) * (f.s[k] - f.s[k - 1]);
+  }
+  return cumulative;
+}
+
+// A robust straight line: the Theil–Sen estimator (median of the pairwise slopes; intercept the
+// median of y − slope x). Insensitive to up to ~29% of outlying points.
+struct Line {
+  double intercept = 0.0;
+  double slope = 0.0;
+  double at(double x) const { return intercept + slope * x; }
+};
+
+Line theil_sen(const std::vector<double>& x, const std::vector<double>& y,
+               const std::vector<std::size_t>& use) {
+  std::vector<double> slopes;
+  for (std::size_t a = 0; a < use.size(); ++a) {
+    for (std::size_t b = a + 1; b < use.size(); ++b) {
+      slopes.push_back((y[use[b]] - y[use[a]]) / (x[use[b]] - x[use[a]]));
+    }
+  }
+  Line line;
+  line.slope = median(slopes);
+  std::vector<double> intercepts;
+  for (std::size_t i : use) intercepts.push_back(y[i] - line.slope * x[i]);
+  line.intercept = median(intercepts);
+  return line;
+}
+
+// One pass of the detector on one realisation of the signal (definition in
+// docs/knudsen-layer.md).
+struct RawDetection {
+  std::string failure;                // no plateau could be established
+  std::optional<double> distance[2];  // cold, hot
+  std::string note[2];
+  double resolution[2] = {0.0, 0.0};  // spacing of the two points bracketing the edge
+  Line plateau;
+};
+
+RawDetection detect_once(const std::vector<double>& x, const std::vector<double>& value,
+                         const std::vector<double>& sigma, const EdgeCriterion& criterion,
+                         const DetectorSettings& settings) {
+  RawDetection result;
+  const std::size_t n = x.size();
+  if (n < static_cast<std::size_t>(settings.min_points)) {
+    result.failure =
+        fmt::format("too few points ({}) to tell a layer from the interior; at least {} are needed",
+                    n, settings.min_points);
+    return result;
+  }
+  // Start from the middle half of the profile as the interior.
+  const double span = x.back() - x.front();
+  std::size_t core_begin = 0, core_end = n;  // [begin, end)
+  while (x[core_begin] < x.front() + 0.25 * span) ++core_begin;
+  while (x[core_end - 1] > x.back() - 0.25 * span) --core_end;
+
+  double threshold = criterion.threshold;
+  for (int pass = 0; pass < 20; ++pass) {
+    if (core_end < core_begin + 4) {
+      result.failure =
+          "no interior plateau is left between the two layers (they may fill the "
+          "domain)";
+      return result;
+    }
+    std::vector<std::size_t> core(core_end - core_begin);
+    std::iota(core.begin(), core.end(), core_begin);
+    Line plateau = theil_sen(x, value, core);
+    const auto scale_of = [&](const Line& line) {
+      double largest = 0.0;
+      for (std::size_t i : core) largest = std::max(largest, std::abs(line.at(x[i])));
+      return largest;
+    };
+    if (criterion.kind == EdgeCriterion::Kind::relative_to_plateau) {
+      threshold = criterion.threshold * scale_of(plateau);
+      std::vector<double> core_sigma;
+      for (std::size_t i : core) core_sigma.push_back(sigma[i]);
+      if (!(scale_of(plateau) > 2.0 * median(core_sigma)) || !(threshold > 0.0)) {
+        result.failure = "no gradient in the interior (above its noise) to compare the walls with";
+        return result;
+      }
+    }
+    // Fit only to the points whose noise is below the threshold (the others cannot inform it).
+    std::vector<std::size_t> informative;
+    for (std::size_t i : core)
+      if (sigma[i] <= threshold) informative.push_back(i);
+    if (informative.size() < 3) {
+      result.failure = fmt::format(
+          "the interior is too noisy: fewer than 3 interior points have a standard error below "
+          "the detection threshold ({:.3g})",
+          threshold);
+      return result;
+    }
+    plateau = theil_sen(x, value, informative);
+    if (criterion.kind == EdgeCriterion::Kind::relative_to_plateau) {
+      threshold = criterion.threshold * scale_of(plateau);
+    }
+    std::vector<double> residual;
+    for (std::size_t i : informative) residual.push_back(std::abs(value[i] - plateau.at(x[i])));
+    if (1.4826 * median(residual) > threshold) {
+      result.failure = fmt::format(
+          "no plateau: the interior itself scatters by more than the detection threshold "
+          "({:.3g})",
+          threshold);
+      return result;
+    }
+    result.plateau = plateau;
+
+    // Walk from each wall towards the interior while the points stay in the layer.
+    std::size_t last_in_layer[2] = {n, n};  // n: none
+    for (int w = 0; w < 2; ++w) {
+      const auto index = [&](std::size_t k) { return w == 0 ? k : n - 1 - k; };
+      const auto departure = [&](std::size_t k) {
+        return std::abs(value[index(k)] - plateau.at(x[index(k)]));
+      };
+      result.distance[w].reset();
+      result.note[w].clear();
+      if (sigma[index(0)] > threshold) {
+        result.note[w] = fmt::format(
+            "the noise near the wall (standard error {:.3g}) exceeds the detection threshold "
+            "({:.3g}): the data cannot resolve the layer",
+            sigma[index(0)], threshold);
+        continue;
+      }
+      std::size_t k = 0;
+      std::optional<std::size_t> last;
+      for (; k < n; ++k) {
+        const double d = departure(k);
+        if (d > threshold) {
+          last = k;
+          continue;
+        }
+        const bool next_in_layer = k + 1 < n && departure(k + 1) > threshold;
+        if (next_in_layer && d > threshold - settings.dip_tolerance * sigma[index(k)]) continue;
+        break;
+      }
+      if (!last) {
+        result.note[w] = fmt::format(
+            "none resolved: the point nearest the wall (at distance {:.4g}) already agrees with "
+            "the interior",
+            w == 0 ? x.front() : 1.0 - x.back());
+        continue;
+      }
+      if (*last + 1 >= n) {
+        result.failure = "the layer from one wall reaches the other: no interior plateau";
+        return result;
+      }
+      last_in_layer[w] = index(*last);
+      // Linear interpolation of the crossing of the threshold between the last point in the
+      // layer and the next one.
+      const double a = departure(*last), b = departure(*last + 1);
+      const double x_in = x[index(*last)], x_out = x[index(*last + 1)];
+      const double fraction = a > b ? std::clamp((a - threshold) / (a - b), 0.0, 1.0) : 0.5;
+      const double crossing = x_in + fraction * (x_out - x_in);
+      result.distance[w] = w == 0 ? crossing : 1.0 - crossing;
+      result.resolution[w] = std::abs(x_out - x_in);
+    }
+    // The interior is what lies between the layers, one point clear of each: it grows towards a
+    // wall where no layer was found and shrinks where one was. Repeat until it stops changing.
+    const std::size_t begin = last_in_layer[0] == n ? 0 : last_in_layer[0] + 2;
+    const std::size_t end =
+        last_in_layer[1] == n ? n : last_in_layer[1] - std::min<std::size_t>(1, last_in_layer[1]);
+    if (begin == core_begin && end == core_end) return result;
+    core_begin = begin;
+    core_end = std::max(begin, end);
+  }
+  return result;
+}
+
+}  // namespace
+
+double mean_free_paths(const std::vector<double>& x, const std::vector<double>& nu, double diameter,
+                       Wall wall, double distance) {
+  const FromWall f = from_wall(x, nu, wall);
+  const std::vector<double> cumulative = cumulative_solids(f);
+  double integral;
+  if (distance <= f.s[0]) {
+    integral = f.nu[0] * distance;
+  } else if (distance >= f.s.back()) {
+    integral = cumulative.back() + f.nu.back() * (distance - f.s.back());
+  } else {
+    std::size_t k = 0;
+    while (f.s[k + 1] < distance) ++k;
+    const double h = f.s[k + 1] - f.s[k], t = distance - f.s[k];
+    integral = cumulative[k] + f.nu[k] * t + 0.5 * (f.nu[k + 1] - f.nu[k]) / h * t * t;
+  }
+  return 6.0 * integral / diameter;
+}
+
+std::optional<double> mean_free_path_distance(const std::vector<double>& x,
+                                              const std::vector<double>& nu, double diameter,
+                                              Wall wall, double ratio) {
+  const FromWall f = from_wall(x, nu, wall);
+  const std::vector<double> cumulative = cumulative_solids(f);
+  const double target = ratio * diameter / 6.0;  // ∫ν ds over the layer
+  if (target <= cumulative[0]) return target / f.nu[0];
+  for (std::size_t k = 0; k + 1 < f.s.size(); ++k) {
+    if (cumulative[k + 1] < target) continue;
+    // Solve cumulative[k] + ν_k t + (ν_{k+1} − ν_k)/(2h) t² = target for t in [0, h].
+    const double h = f.s[k + 1] - f.s[k];
+    const double a = 0.5 * (f.nu[k + 1] - f.nu[k]) / h, b = f.nu[k], c = cumulative[k] - target;
+    const double t = std::abs(a) < 1e-14 * b / h
+                         ? -c / b
+                         : 2.0 * -c / (b + std::sqrt(std::max(0.0, b * b - 4.0 * a * c)));
+    return f.s[k] + t;
+  }
+  return std::nullopt;
+}
+
+EdgePair detect_edges(const Signal& signal, const EdgeCriterion& criterion,
+                      const DetectorSettings& settings) {
+  const std::size_t n = signal.x.size();
+  if (signal.value.size() != n || (signal.sigma && signal.sigma->size() != n)) {
+    throw std::invalid_argument("detect_edges: columns of different lengths");
+  }
+  EdgePair pair;
+  // Standard errors: given, or estimated from the interior scatter about the plateau.
+  std::vector<double> sigma;
+  if (signal.sigma) {
+    sigma = *signal.sigma;
+  } else {
+    const RawDetection first =
+        detect_once(signal.x, signal.value, std::vector<double>(n, 0.0), criterion, settings);
+    std::vector<double> residual;
+    const double span = signal.x.back() - signal.x.front();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::abs(signal.x[i] - signal.x.front() - 0.5 * span) <= 0.25 * span) {
+        residual.push_back(std::abs(signal.value[i] - first.plateau.at(signal.x[i])));
+      }
+    }
+    const double scale = residual.empty() ? 0.0 : 1.4826 * median(residual);
+    sigma.assign(n, scale);
+  }
+
+  const RawDetection best = detect_once(signal.x, signal.value, sigma, criterion, settings);
+  if (!best.failure.empty()) {
+    pair.failure = best.failure;
+    pair.cold.note = pair.hot.note = best.failure;
+    return pair;
+  }
+  pair.plateau_at_centre = best.plateau.at(0.5 * (signal.x.front() + signal.x.back()));
+
+  // Uncertainty: re-draw the signal within its standard errors and re-detect (a parametric
+  // bootstrap); add the resolution of the point spacing (uniform within it: spacing/√12).
+  std::mt19937_64 random(settings.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> draws[2];
+  std::vector<double> redrawn(n);
+  for (int b = 0; b < settings.bootstrap_draws; ++b) {
+    if (signal.redraw) {
+      redrawn = signal.redraw(random);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) redrawn[i] = signal.value[i] + sigma[i] * normal(random);
+    }
+    const RawDetection d = detect_once(signal.x, redrawn, sigma, criterion, settings);
+    if (!d.failure.empty()) continue;
+    for (int w = 0; w < 2; ++w)
+      if (d.distance[w]) draws[w].push_back(*d.distance[w]);
+  }
+  Edge* edges[2] = {&pair.cold, &pair.hot};
+  for (int w = 0; w < 2; ++w) {
+    Edge& edge = *edges[w];
+    edge.distance = best.distance[w];
+    edge.note = best.note[w];
+    edge.detected_fraction =
+        settings.bootstrap_draws > 0 ? double(draws[w].size()) / settings.bootstrap_draws : 0.0;
+    if (!edge.distance) continue;
+    // The spread of the re-drawn edges: half the central 68% interval (the standard deviation
+    // for a normal spread, but not inflated by the occasional draw whose layer ends at a noise
+    // dip a strip early).
+    double spread = 0.0;
+    if (draws[w].size() >= 2) {
+      std::sort(draws[w].begin(), draws[w].end());
+      const auto quantile = [&](double p) {
+        const double position = p * double(draws[w].size() - 1);
+        const std::size_t below = static_cast<std::size_t>(position);
+        const std::size_t above = std::min(below + 1, draws[w].size() - 1);
+        return draws[w][below] + (position - double(below)) * (draws[w][above] - draws[w][below]);
+      };
+      spread = 0.5 * (quantile(0.8413) - quantile(0.1587));
+    }
+    const double resolution = best.resolution[w] / std::sqrt(12.0);
+    edge.uncertainty = std::hypot(spread, resolution);
+    if (edge.detected_fraction < 0.5) {
+      edge.note = fmt::format("marginal: found in only {:.0f}% of noise re-draws",
+                              100.0 * edge.detected_fraction);
+    }
+  }
+  return pair;
+}
+
+LayerReport analyse_knudsen_layers(const theory::Closure& closure, const Profile& profile,
+                                   const LayerSettings& settings) {
+  const std::size_t n = profile.x.size();
+  if (profile.x.front() < 0.0 || profile.x.back() > 1.0) {
+    throw InputError(fmt::format(
+        "x runs from {} to {}; it must lie in [0, 1] (x in units of L, walls at x = 0 and x = 1)",
+        profile.x.front(), profile.x.back()));
+  }
+  const double d = closure.diameter();
+  LayerReport report;
+  report.theory = std::string(closure.name());
+
+  // The 2.5 and 5.0 mean-free-path rules.
+  WallLayers* walls[2] = {&report.cold, &report.hot};
+  const Wall which[2] = {Wall::cold, Wall::hot};
+  for (int w = 0; w < 2; ++w) {
+    walls[w]->rule_2_5 = mean_free_path_distance(profile.x, profile.nu, d, which[w], 2.5);
+    walls[w]->rule_5_0 = mean_free_path_distance(profile.x, profile.nu, d, which[w], 5.0);
+    if (walls[w]->rule_2_5) walls[w]->lambda_wall = *walls[w]->rule_2_5 / 2.5;
+  }
+
+  const TheoryFlux flux = theory_heat_flux(closure, profile);
+  report.dT_dx = flux.dT_dx;
+  std::optional<std::vector<double>> dT_dx_se, dnu_dx_se;
+  if (profile.T_se) dT_dx_se = derivative_standard_error(profile.x, *profile.T_se);
+  if (profile.nu_se) dnu_dx_se = derivative_standard_error(profile.x, *profile.nu_se);
+
+  // The dT/dx edge.
+  {
+    Signal signal{profile.x, flux.dT_dx, dT_dx_se, {}};
+    if (profile.T_se) {
+      signal.redraw = [&profile](std::mt19937_64& random) {
+        std::normal_distribution<double> normal(0.0, 1.0);
+        std::vector<double> T = profile.T;
+        for (std::size_t i = 0; i < T.size(); ++i) T[i] += (*profile.T_se)[i] * normal(random);
+        return derivative(profile.x, T);
+      };
+    }
+    const EdgePair edges = detect_edges(
+        signal, {EdgeCriterion::Kind::relative_to_plateau, settings.dTdx_threshold_relative},
+        settings.detector);
+    report.cold.dTdx_edge = edges.cold;
+    report.hot.dTdx_edge = edges.hot;
+  }
+
+  // The error edge, from the percent error of the theory's heat flux, with its standard error:
+  // σ_E = (100/|q|) √(σ_qt² + (q_t/q)² σ_q²), σ_qt² = (K σ_T′)² + (M n′(ν) σ_ν′)² (the noise of the
+  // measured gradients dominates that of K and M themselves).
+  if (flux.q_error_percent) {
+    const auto& q = *profile.q;
+    report.q_error_percent = *flux.q_error_percent;
+    const bool have_se = profile.q_se || dT_dx_se || dnu_dx_se;
+    std::vector<double> sigma(n, 0.0);
+    bool q_everywhere_nonzero = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (q[i] == 0.0) {
+        q_everywhere_nonzero = false;
+        continue;
+      }
+      const theory::Coefficients c = closure.evaluate(profile.nu[i], profile.T[i]);
+      double theory_variance = 0.0;
+      if (dT_dx_se) theory_variance += std::pow(c.conductivity.value * (*dT_dx_se)[i], 2);
+      if (dnu_dx_se) {
+        theory_variance +=
+            std::pow(c.dn_coefficient.value * closure.number_density((*dnu_dx_se)[i]), 2);
+      }
+      const double q_se = profile.q_se ? (*profile.q_se)[i] : 0.0;
+      const double ratio = flux.q_theory[i] / q[i];
+      sigma[i] = 100.0 / std::abs(q[i]) * std::sqrt(theory_variance + ratio * ratio * q_se * q_se);
+    }
+    if (have_se) report.q_error_se = sigma;
+    // Points where q = 0 carry no information on the error: give them an infinite error.
+    std::vector<double> value = report.q_error_percent;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (q[i] == 0.0) {
+        value[i] = 0.0;
+        sigma[i] = std::numeric_limits<double>::infinity();
+      }
+    }
+    Signal signal{profile.x,
+                  value,
+                  have_se || !q_everywhere_nonzero ? std::optional(sigma) : std::nullopt,
+                  {}};
+    if (have_se) {
+      // Re-draw the measured q, T and ν within their standard errors and recompute the error.
+      signal.redraw = [&profile, &closure](std::mt19937_64& random) {
+        std::normal_distribution<double> normal(0.0, 1.0);
+        Profile drawn = profile;
+        const auto perturb = [&](std::vector<double>& values,
+                                 const std::optional<std::vector<double>>& se) {
+          if (!se) return;
+          for (std::size_t i = 0; i < values.size(); ++i) values[i] += (*se)[i] * normal(random);
+        };
+        perturb(*drawn.q, profile.q_se);
+        perturb(drawn.T, profile.T_se);
+        perturb(drawn.nu, profile.nu_se);
+        for (std::size_t i = 0; i < drawn.x.size(); ++i) {  // keep the closure in its domain
+          drawn.T[i] = std::max(drawn.T[i], 1e-3 * profile.T[i]);
+          drawn.nu[i] = std::clamp(drawn.nu[i], 1e-3 * profile.nu[i],
+                                   0.99 * closure.radial_distribution().pole());
+        }
+        std::vector<double> error = *theory_heat_flux(closure, drawn).q_error_percent;
+        for (std::size_t i = 0; i < error.size(); ++i)
+          if ((*profile.q)[i] == 0.0 || !std::isfinite(error[i])) error[i] = 0.0;
+        return error;
+      };
+    }
+    const EdgePair edges =
+        detect_edges(signal, {EdgeCriterion::Kind::absolute, settings.error_threshold_percent},
+                     settings.detector);
+    report.cold.error_edge = edges.cold;
+    report.hot.error_edge = edges.hot;
+    report.interior_error_percent = edges.plateau_at_centre;
+    report.error_failure = edges.failure;
+  } else {
+    report.error_failure = "the profile has no measured heat flux (column q)";
+    report.cold.error_edge.note = report.hot.error_edge.note = report.error_failure;
+  }
+
+  for (int w = 0; w < 2; ++w) {
+    WallLayers& layer = *walls[w];
+    if (layer.error_edge.distance) {
+      layer.error_edge_mean_free_paths =
+          mean_free_paths(profile.x, profile.nu, d, which[w], *layer.error_edge.distance);
+    }
+    if (layer.dTdx_edge.distance) {
+      layer.dTdx_edge_mean_free_paths =
+          mean_free_paths(profile.x, profile.nu, d, which[w], *layer.dTdx_edge.distance);
+    }
+  }
+  if (report.cold.error_edge.distance && report.hot.error_edge.distance) {
+    report.layer_share =
+        std::min(1.0, *report.cold.error_edge.distance + *report.hot.error_edge.distance);
+    report.layer_share_method = "error_edge";
+  } else if (report.cold.rule_2_5 && report.hot.rule_2_5) {
+    report.layer_share = std::min(1.0, *report.cold.rule_2_5 + *report.hot.rule_2_5);
+    report.layer_share_method = "rule_2_5";
+  }
+  return report;
+}
+
+}  // namespace knudsen::compare

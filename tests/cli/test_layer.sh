@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# End-to-end checks of `knudsen layer`: the JSON shape, a layer planted in a profile is found, and
+# bad input fails with a clear message.
+source "$(dirname "$0")/common.sh" "$@"
+# --- JSON shape on the theory's own solution: no error edge, both rules, convention stated
+"$knudsen" layer --theory jenkins --e 1 --L-over-d 35 --input "$sample" --json > "$work/own.json" || fail "layer --json failed"
+$py - "$work/own.json" <<'PY' || fail "JSON shape"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["convention"] == "lambda_wall = d/(6 nu_wall)", j["convention"]
+for wall in ("cold", "hot"):
+    w = j["walls"][wall]
+    for key in ("error_edge", "error_edge_uncertainty", "rule_2_5", "rule_5_0", "dTdx_edge", "lambda_wall"):
+        assert key in w, key
+    assert w["error_edge"] is None, w
+    assert 0 < w["rule_2_5"] < w["rule_5_0"] < 1
+    assert abs(w["rule_2_5"] / w["lambda_wall"] - 2.5) < 1e-9
+assert abs(j["layer_share"] - (j["walls"]["cold"]["rule_2_5"] + j["walls"]["hot"]["rule_2_5"])) < 1e-12
+PY
+
+# --- plant a layer: the measured q 30% below the theory's within 0.12 of the cold wall
+"$knudsen" flux --theory jenkins --e 1 --L-over-d 35 --input "$sample" -o "$work/flux.csv"
+awk -F, 'BEGIN { OFS = "," } /^#/ { next } $1 == "x" { print "x,nu,T,q"; next }
+         { q = $6; if ($1 < 0.12) q = $6 / 1.3; print $1, $2, $3, q }' "$work/flux.csv" > "$work/planted.csv"
+"$knudsen" layer --theory both --e 1 --L-over-d 35 --input "$work/planted.csv" --json > "$work/planted.json" || fail "layer on planted profile failed"
+$py - "$work/planted.json" <<'PY' || fail "planted layer not found within one strip (1/30) of 0.12"
+import json, sys
+j = json.load(open(sys.argv[1]))
+for name, r in j["theories"].items():
+    cold = r["walls"]["cold"]
+    assert cold["error_edge"] is not None and abs(cold["error_edge"] - 0.12) <= 1 / 30, (name, cold)
+    assert r["walls"]["hot"]["error_edge"] is None, name
+    assert abs(r["interior_error_percent"]) < 0.1
+PY
+"$knudsen" layer --theory jenkins --e 1 --L-over-d 35 --input "$work/planted.csv" > "$work/table.txt" || fail "table output failed"
+grep -q "heat-flux error edge" "$work/table.txt" || fail "table lacks the error-edge row"
+grep -q "lambda_wall = d/(6 nu_wall)" "$work/table.txt" || fail "table does not state the convention"
+
+# --- bad input
+expect_error() {
+  local fragment=$1
+  shift
+  "$knudsen" layer "$@" > /dev/null 2> "$work/err.txt"
+  local status=$?
+  [ $status -ne 0 ] || fail "exit status 0 for '$fragment'"
+  grep -qF -- "$fragment" "$work/err.txt" || fail "message for '$fragment' was: $(cat "$work/err.txt")"
+}
+expect_error "unknown theory 'both2'" --theory both2 --e 1 --L-over-d 35 --input "$sample"
+expect_error "must be in (0, 1]" --e 2 --L-over-d 35 --input "$sample"
+expect_error "--threshold must be positive" --e 1 --L-over-d 35 --input "$sample" --threshold -1
+printf 'x,nu,T,q\n1,0.1,1,1\n2,0.1,1.1,1\n3,0.1,1.2,1\n' > "$work/units.csv"
+expect_error "must lie in [0, 1]" --e 1 --L-over-d 35 --input "$work/units.csv"
+
+finish "knudsen layer"
