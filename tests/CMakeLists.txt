@@ -13,6 +13,7 @@ knudsen_add_test(test_common SOURCES common/test_csv.cpp common/test_atomic_file
 knudsen_add_test(test_theory SOURCES theory/test_radial_distribution.cpp theory/test_closures.cpp
                  DEPENDS knudsen::theory)
 knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp compare/test_knudsen_layer.cpp
+                 compare/test_reduced_domain.cpp
                  DEPENDS knudsen::compare knudsen::common)
 target_compile_definitions(test_compare PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
