@@ -1,2 +1,20 @@
-# bvp/: a general two-point boundary-value solver (collocation, KINSOL Newton) and the conduction
-# problem of paper Section 3.2. Not yet built: see issue 3.
+# bvp/: a general two-point boundary-value solver (Lobatto IIIA collocation, Newton on SUNDIALS
+# KINSOL with a banded Jacobian, adaptive mesh, continuation) in knudsen::bvp, which knows nothing
+# of granular physics; and the conduction problem of paper Section 3.2 on top of it (knudsen::
+# conduction, which uses theory/). Debian 12 ships SUNDIALS 6.4; the code also builds against 7.x.
+find_package(SUNDIALS 6 REQUIRED)
+
+knudsen_add_library(bvp
+  SOURCES
+    src/scheme.cpp
+    src/problem.cpp
+    src/solution.cpp
+    src/collocation.cpp
+    src/newton.cpp
+    src/mesh.cpp
+    src/solver.cpp
+    src/continuation.cpp
+  DEPENDS knudsen::common
+  PRIVATE_DEPENDS fmt::fmt SUNDIALS::kinsol_shared SUNDIALS::sunmatrixband_shared
+                  SUNDIALS::sunlinsolband_shared SUNDIALS::nvecserial_shared)
+

@@ -14,6 +14,8 @@ knudsen_add_test(test_theory SOURCES theory/test_radial_distribution.cpp theory/
                  DEPENDS knudsen::theory)
 knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp
                  DEPENDS knudsen::compare)
+knudsen_add_test(test_bvp SOURCES bvp/test_scheme_and_mesh.cpp bvp/test_standard_problems.cpp
+                 DEPENDS knudsen::bvp)
 
 # End-to-end: the knudsen executable on files, checked by a shell script.
 add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TARGET_FILE:knudsen>

@@ -1,0 +1,66 @@
+#pragma once
+// The adaptive collocation solver: Newton on a mesh, then error control, then a new mesh.
+//
+//   1. Solve the collocation equations on the current mesh (newton.hpp). If Newton fails on the
+//      first mesh, the discrete problem may be the obstacle (a layer the mesh cannot carry): try
+//      again on that mesh refined uniformly 4× and 16× (as COLNEW halves its mesh). A Newton
+//      failure on a later mesh is an error: a mesh is never refined on the residual of an
+//      unconverged iteration.
+//   2. Residual control (bvp4c's criterion): the RMS over each interval of the collocation
+//      residual |u' − f(x, u)| / (1 + |f|) must be ≤ tol; otherwise re-mesh by equidistributing it
+//      (mesh.hpp, indicator order s) and go to 1.
+//   3. Error control: solve again on the mesh with every interval halved, from the interpolant.
+//      The difference at the coarse nodes, max |y_h − y_{h/2}| / (1 + |y|), bounds the error of the
+//      finer solution whenever halving the mesh at least halves the error (for a scheme of order
+//      p it divides it by 2^p asymptotically). It must be ≤ tol; otherwise re-mesh on it (order p,
+//      refinement only) and go to 1. The finer solution is returned, with both estimates.
+//
+// Every failure is a SolverError that says where it stopped: the residual or error reached, the
+// mesh size, and Newton's reason.
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "knudsen/bvp/mesh.hpp"
+#include "knudsen/bvp/newton.hpp"
+#include "knudsen/bvp/problem.hpp"
+#include "knudsen/bvp/solution.hpp"
+
+namespace knudsen::bvp {
+
+struct SolverOptions {
+  int order = 6;                  // 4, 6 or 8 (Lobatto IIIA with 3, 4, 5 stages)
+  double tolerance = 1e-6;        // on the residual indicator and on the error estimate
+  bool estimate_error = true;     // step 3 above; without it the error estimate is not computed
+  bool refine_on_failure = true;  // the 4× and 16× retries of step 1 (continuation turns them off)
+  int max_adaptations = 40;
+  MeshOptions mesh;
+  // Newton's tolerance on its last correction is newton_tolerance_factor × tol (but not below
+  // 1e-13); newton.max_iterations and newton.use_kinsol are taken from `newton`.
+  double newton_tolerance_factor = 1e-3;
+  NewtonOptions newton;
+};
+
+// An initial guess: a mesh and a function y(x) (nodal values and interior stage values are
+// sampled from it).
+struct Guess {
+  std::vector<double> mesh;
+  std::function<void(double, std::span<double>)> values;
+};
+
+// The solution's own mesh and interpolant (kept alive by the guess).
+Guess guess_from(const Solution& solution);
+// A uniform mesh of `intervals` and a function.
+Guess guess_from(const Problem& problem, int intervals,
+                 std::function<void(double, std::span<double>)> values);
+
+// The adaptive solve. Throws SolverError when it cannot meet the tolerance (see above).
+Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& options);
+
+// One Newton solve on the guess's mesh, no adaptation (for convergence studies and tests); the
+// residual estimate is computed, the error estimate is not. Throws SolverError if Newton fails.
+Solution solve_on_mesh(const Problem& problem, const Guess& guess, const SolverOptions& options);
+
+}  // namespace knudsen::bvp

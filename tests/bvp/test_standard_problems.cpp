@@ -1,0 +1,266 @@
+// The solver on standard problems with exact solutions: it converges, the returned error estimate
+// bounds the true error at the nodes, the estimate meets the tolerance, and on uniform meshes the
+// error falls at the scheme's order.
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "knudsen/bvp/continuation.hpp"
+#include "knudsen/bvp/solver.hpp"
+#include "knudsen/common/error.hpp"
+#include "standard_problems.hpp"
+
+using namespace knudsen;
+using testing::StandardProblem;
+
+namespace {
+
+// max over the nodes of |y − y_exact| / (1 + |y_exact|), both components: the measure the error
+// estimate is stated in.
+double nodal_error(const StandardProblem& p, const bvp::Solution& s) {
+  double worst = 0.0;
+  for (int i = 0; i <= s.intervals(); ++i) {
+    const double x = s.mesh()[i];
+    const double y = p.exact(x), slope = p.exact_slope(x);
+    worst = std::max(worst, std::abs(s.node(i)[0] - y) / (1 + std::abs(y)));
+    worst = std::max(worst, std::abs(s.node(i)[1] - slope) / (1 + std::abs(slope)));
+  }
+  return worst;
+}
+
+bvp::Solution solve(const StandardProblem& p, int order, double tol) {
+  bvp::SolverOptions options;
+  options.order = order;
+  options.tolerance = tol;
+  return bvp::solve(*p.problem, bvp::guess_from(*p.problem, 10, p.guess), options);
+}
+
+void check_bounded(const StandardProblem& p, const bvp::Solution& s, double tol) {
+  const double error = nodal_error(p, s);
+  CAPTURE(s.intervals());
+  CAPTURE(error);
+  CAPTURE(s.statistics.error_estimate);
+  CHECK(s.statistics.converged);
+  CHECK(s.statistics.residual_estimate <= tol);
+  CHECK(s.statistics.error_estimate <= tol);
+  CHECK(error <= s.statistics.error_estimate);
+}
+
+}  // namespace
+
+TEST_CASE("linear singular-perturbation problems T1, T2, T4, T6, T9 at eps = 1e-2 ... 1e-4") {
+  constexpr double tol = 1e-6;
+  for (int order : {4, 6, 8}) {
+    for (double eps : {1e-2, 1e-3, 1e-4}) {
+      for (const StandardProblem& p : {testing::t1(eps), testing::t2(eps), testing::t4(eps),
+                                       testing::t6(eps), testing::t9(eps)}) {
+        CAPTURE(p.name);
+        CAPTURE(order);
+        CAPTURE(eps);
+        check_bounded(p, solve(p, order, tol), tol);
+      }
+    }
+  }
+}
+
+TEST_CASE("thin boundary layers: eps y'' = y' (T2) at eps = 1e-5 and 1e-6") {
+  for (double eps : {1e-5, 1e-6}) {
+    CAPTURE(eps);
+    const StandardProblem p = testing::t2(eps);
+    check_bounded(p, solve(p, 6, 1e-6), 1e-6);
+  }
+}
+
+TEST_CASE("nonlinear T21 at eps = 1e-2 ... 1e-4, and T9 where a residual test alone is fooled") {
+  for (int order : {4, 6, 8}) {
+    for (double eps : {1e-2, 1e-3, 1e-4}) {
+      CAPTURE(order);
+      CAPTURE(eps);
+      const StandardProblem p = testing::t21(eps);
+      check_bounded(p, solve(p, order, 1e-6), 1e-6);
+    }
+  }
+  // At a loose tolerance T9's residual passes on meshes whose error is far larger; the error
+  // control does not let that through.
+  const StandardProblem p = testing::t9(1e-4);
+  check_bounded(p, solve(p, 4, 1e-3), 1e-3);
+}
+
+TEST_CASE("the corner layer T20: directly at eps = 1e-2, by continuation in eps to 1e-4") {
+  const StandardProblem direct = testing::t20(1e-2);
+  check_bounded(direct, solve(direct, 6, 1e-6), 1e-6);
+  const bvp::Family family{
+      [](double lambda) -> std::shared_ptr<const bvp::Problem> {
+        return testing::t20(std::pow(10.0, lambda)).problem;
+      },
+      [](double lambda) { return "eps = " + std::to_string(std::pow(10.0, lambda)); }};
+  for (int order : {4, 6, 8}) {
+    CAPTURE(order);
+    bvp::SolverOptions options;
+    options.order = order;
+    const StandardProblem start = testing::t20(1e-1);
+    const bvp::Solution first =
+        bvp::solve(*start.problem, bvp::guess_from(*start.problem, 10, start.guess), options);
+    for (double eps : {1e-3, 1e-4}) {
+      CAPTURE(eps);
+      const bvp::Solution s = bvp::continuation(family, -1.0, std::log10(eps), first, options);
+      check_bounded(testing::t20(eps), s, 1e-6);
+      CHECK(s.statistics.continuation_steps >= 1);
+    }
+  }
+}
+
+TEST_CASE("Bratu's problem: both solutions at lambda = 1, from different guesses") {
+  // exact: y(½) = 2 ln cosh(θ/4), θ = 1.5171645990507544 (lower), 10.938702772122107 (upper)
+  const StandardProblem lower = testing::bratu(1.0, 1.5171645990507544, 0.0);
+  const StandardProblem upper = testing::bratu(1.0, 10.938702772122107, 4.0);
+  for (int order : {4, 6, 8}) {
+    CAPTURE(order);
+    const bvp::Solution low = solve(lower, order, 1e-8);
+    check_bounded(lower, low, 1e-8);
+    double mid[2];
+    low.evaluate(0.5, mid);
+    CHECK(mid[0] == doctest::Approx(0.1405392144004718).epsilon(1e-7));
+    const bvp::Solution up = solve(upper, order, 1e-8);
+    check_bounded(upper, up, 1e-8);
+    up.evaluate(0.5, mid);
+    CHECK(mid[0] == doctest::Approx(2 * std::log(std::cosh(10.938702772122107 / 4))).epsilon(1e-7));
+  }
+}
+
+TEST_CASE("Troesch's problem at mu = 5 and 10 from a straight line") {
+  // y'(0) from the literature (solver-lessons.md)
+  for (auto [mu, slope] :
+       {std::pair{5.0, 0.0457504614063187}, std::pair{10.0, 3.58337784630814e-4}}) {
+    for (int order : {4, 6, 8}) {
+      CAPTURE(mu);
+      CAPTURE(order);
+      const StandardProblem p = testing::troesch(mu);
+      const bvp::Solution s = solve(p, order, 1e-8);
+      CHECK(s.statistics.converged);
+      CHECK(std::abs(s.node(0)[1] - slope) <= s.statistics.error_estimate * (1 + slope));
+      CHECK(s.node(0)[1] == doctest::Approx(slope).epsilon(1e-6));
+    }
+  }
+}
+
+TEST_CASE("on uniform meshes the nodal error falls at the scheme's order") {
+  // Bratu (lower branch) and T1 at eps = 0.1: smooth, so the asymptotic order shows on coarse
+  // meshes; the observed order log2(e_N / e_2N) must be within 0.35 of 2s − 2.
+  for (const StandardProblem& p :
+       {testing::bratu(1.0, 1.5171645990507544, 0.0), testing::t1(0.1)}) {
+    for (int order : {4, 6, 8}) {
+      CAPTURE(p.name);
+      CAPTURE(order);
+      bvp::SolverOptions options;
+      options.order = order;
+      options.tolerance = 1e-10;
+      const int first = order == 8 ? 2 : 4;
+      std::vector<double> errors;
+      for (int N = first; N <= 4 * first; N *= 2) {
+        const bvp::Solution s =
+            bvp::solve_on_mesh(*p.problem, bvp::guess_from(*p.problem, N, p.guess), options);
+        errors.push_back(nodal_error(p, s));
+      }
+      for (std::size_t k = 0; k + 1 < errors.size(); ++k) {
+        const double observed = std::log2(errors[k] / errors[k + 1]);
+        CAPTURE(errors[k]);
+        CHECK(observed == doctest::Approx(order).epsilon(0.35 / order));
+      }
+    }
+  }
+}
+
+TEST_CASE("non-separated boundary conditions through separate()") {
+  // y'' = y with y(0) + y(1) = 1 + e and y'(1) − y(0) = e − 1: the unique solution is e^x.
+  bvp::ProblemFunctions f;
+  f.components = 2;
+  f.left_conditions = 0;
+  f.rhs = [](double, std::span<const double> y, std::span<double> dy) {
+    dy[0] = y[1];
+    dy[1] = y[0];
+  };
+  f.right_boundary = [](std::span<const double>, std::span<double>) {};
+  const auto system = std::make_shared<bvp::FunctionProblem>(f);
+  const auto problem = bvp::separate(
+      system, {[](std::span<const double> ya, std::span<const double> yb, std::span<double> g) {
+                 g[0] = ya[0] + yb[0] - (1 + std::numbers::e);
+                 g[1] = yb[1] - ya[0] - (std::numbers::e - 1);
+               },
+               {}});
+  const bvp::Solution s = bvp::solve(*problem,
+                                     bvp::guess_from(*problem, 8,
+                                                     [](double, std::span<double> y) {
+                                                       for (double& v : y) v = 1.0;
+                                                     }),
+                                     {});
+  for (double x : {0.0, 0.3, 1.0}) {
+    double y[4];
+    s.evaluate(x, y);
+    CHECK(y[0] == doctest::Approx(std::exp(x)).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("without a Jacobian the forward-difference fallback finds the same solution") {
+  const StandardProblem p = testing::t21(1e-3);
+  bvp::ProblemFunctions f;
+  f.components = 2;
+  f.left_conditions = 1;
+  const double eps = 1e-3, r = 1 / std::sqrt(eps);
+  f.rhs = [=](double x, std::span<const double> y, std::span<double> dy) {
+    dy[0] = y[1];
+    dy[1] = (y[0] + y[0] * y[0] - std::exp(-2 * x * r)) / eps;
+  };
+  f.left_boundary = [](std::span<const double> y, std::span<double> g) { g[0] = y[0] - 1; };
+  f.right_boundary = [=](std::span<const double> y, std::span<double> g) {
+    g[0] = y[0] - std::exp(-r);
+  };
+  const bvp::FunctionProblem without(f);
+  bvp::SolverOptions options;
+  const bvp::Solution s = bvp::solve(without, bvp::guess_from(without, 10, p.guess), options);
+  check_bounded(p, s, 1e-6);
+}
+
+TEST_CASE("failures are SolverErrors that say why, not profiles") {
+  // Bratu beyond the fold (λ = 4 > λc ≈ 3.5138) has no solution.
+  const StandardProblem none = testing::bratu(4.0, 1.0, 0.0);
+  try {
+    solve(none, 6, 1e-6);
+    FAIL("a problem without solution returned one");
+  } catch (const SolverError& error) {
+    CHECK(std::string(error.what()).find("Newton") != std::string::npos);
+  }
+  // A tolerance out of reach of the mesh limit says where it stopped.
+  const StandardProblem p = testing::t2(1e-4);
+  bvp::SolverOptions options;
+  options.tolerance = 1e-10;
+  options.mesh.max_intervals = 40;
+  try {
+    bvp::solve(*p.problem, bvp::guess_from(*p.problem, 10, p.guess), options);
+    FAIL("the mesh limit was ignored");
+  } catch (const SolverError& error) {
+    const std::string message = error.what();
+    CHECK(message.find("was not met") != std::string::npos);
+    CHECK(message.find("intervals") != std::string::npos);
+  }
+  // Continuation across the fold stalls and names the last parameter value reached.
+  const bvp::Family bratu{[](double lambda) -> std::shared_ptr<const bvp::Problem> {
+                            return testing::bratu(lambda, 1.0, 0.0).problem;
+                          },
+                          [](double lambda) { return "lambda = " + std::to_string(lambda); }};
+  const StandardProblem start = testing::bratu(1.0, 1.5171645990507544, 0.0);
+  const bvp::Solution first = solve(start, 6, 1e-6);
+  bvp::ContinuationOptions settings;
+  settings.min_step = 1e-4;
+  try {
+    bvp::continuation(bratu, 1.0, 4.0, first, {}, settings);
+    FAIL("continuation went through a fold");
+  } catch (const SolverError& error) {
+    const std::string message = error.what();
+    CAPTURE(message);
+    CHECK(message.find("continuation stalled at lambda = 3.5") != std::string::npos);
+  }
+  CHECK_THROWS_AS(solve(testing::t1(0.1), 6, 0.0), InputError);
+}
