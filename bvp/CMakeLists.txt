@@ -14,7 +14,16 @@ knudsen_add_library(bvp
     src/mesh.cpp
     src/solver.cpp
     src/continuation.cpp
+    src/shooting.cpp
   DEPENDS knudsen::common
-  PRIVATE_DEPENDS fmt::fmt SUNDIALS::kinsol_shared SUNDIALS::sunmatrixband_shared
-                  SUNDIALS::sunlinsolband_shared SUNDIALS::nvecserial_shared)
+  PRIVATE_DEPENDS fmt::fmt SUNDIALS::kinsol_shared SUNDIALS::cvodes_shared
+                  SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared
+                  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+                  SUNDIALS::nvecserial_shared)
 
+knudsen_add_library(conduction
+  SOURCES
+    src/conduction_problem.cpp
+    src/conduction_solve.cpp
+  DEPENDS knudsen::bvp knudsen::theory
+  PRIVATE_DEPENDS fmt::fmt)

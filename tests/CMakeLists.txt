@@ -16,6 +16,7 @@ knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp
                  DEPENDS knudsen::compare)
 knudsen_add_test(test_bvp SOURCES bvp/test_scheme_and_mesh.cpp bvp/test_standard_problems.cpp
                  DEPENDS knudsen::bvp)
+knudsen_add_test(test_conduction SOURCES bvp/test_conduction.cpp DEPENDS knudsen::conduction)
 
 # End-to-end: the knudsen executable on files, checked by a shell script.
 add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TARGET_FILE:knudsen>

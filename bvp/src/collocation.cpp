@@ -24,7 +24,7 @@ bool all_finite(std::span<const double> v) {
 // round-off level, or when the last correction was so small that the next would be below it.
 constexpr double stage_residual_tolerance = 1e-13;
 constexpr double stage_correction_tolerance = 1e-10;
-constexpr double stage_noise_tolerance = 1e-8;
+constexpr double stage_noise_tolerance = 1e-6;
 constexpr int max_stage_iterations = 12;
 
 // The Jacobian of the interior stage equations, M = I − h (Ã_interior ⊗ J), J the slopes'

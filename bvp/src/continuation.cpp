@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <optional>
 
 #include <fmt/format.h>
 
@@ -91,21 +90,26 @@ Solution continuation(const Family& family, double from, double to, const Soluti
     double difference = direction * 1e-7 * std::max(1.0, std::abs(lambda));
     if ((lambda + difference - to) * direction > 0.0) difference = -difference;
     std::vector<double> derivative;
-    std::optional<Guess> along_tangent;
+    std::vector<Guess> attempts;  // tried in order until one converges
     if (tangent(family, lambda, difference, current, derivative)) {
-      along_tangent = predicted(current, derivative, next - lambda);
-      along_tangent->mesh = coarsened;
+      Guess along_tangent = predicted(current, derivative, next - lambda);
+      if (coarsened != current.mesh()) {
+        attempts.push_back(along_tangent);
+        attempts.back().mesh = coarsened;
+      }
+      attempts.push_back(std::move(along_tangent));
     }
-    Guess previous = guess_from(current);
-    previous.mesh = coarsened;
+    attempts.push_back(guess_from(current));  // the tangent can mislead near a fold
     try {
       const auto problem = family.at(next);
       Solution solution;
-      try {
-        solution = solve(*problem, along_tangent ? *along_tangent : previous, loose);
-      } catch (const SolverError&) {
-        if (!along_tangent) throw;
-        solution = solve(*problem, previous, loose);  // the tangent can mislead near a fold
+      for (std::size_t k = 0; k < attempts.size(); ++k) {
+        try {
+          solution = solve(*problem, attempts[k], loose);
+          break;
+        } catch (const SolverError&) {
+          if (k + 1 == attempts.size()) throw;
+        }
       }
       accumulate(total, solution.statistics);
       ++steps;

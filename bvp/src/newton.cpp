@@ -9,10 +9,11 @@
 #include <fmt/format.h>
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
 #include <sundials/sundials_version.h>
 #include <sunlinsol/sunlinsol_band.h>
 #include <sunmatrix/sunmatrix_band.h>
+
+#include "sundials_context.hpp"
 
 namespace knudsen::bvp {
 
@@ -72,7 +73,7 @@ void silent_kinsol_errors(int, const char*, const char*, char*, void*) {}
 }  // namespace
 
 struct Newton::Impl {
-  SUNContext context = nullptr;
+  detail::SundialsContext context;
   int size = -1, lower = -1, upper = -1;
   N_Vector u = nullptr, uscale = nullptr, fscale = nullptr, work = nullptr, work2 = nullptr;
   SUNMatrix A = nullptr;
@@ -83,17 +84,8 @@ struct Newton::Impl {
   NonlinearSystem* system = nullptr;
   std::exception_ptr error;
 
-  Impl() {
-#if SUNDIALS_VERSION_MAJOR >= 7
-    SUNContext_Create(SUN_COMM_NULL, &context);
-#else
-    SUNContext_Create(nullptr, &context);
-#endif
-  }
-  ~Impl() {
-    release();
-    SUNContext_Free(&context);
-  }
+  Impl() = default;
+  ~Impl() { release(); }
 
   void release() {
     if (kinsol) KINFree(&kinsol);

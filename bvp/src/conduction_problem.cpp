@@ -1,0 +1,173 @@
+// The conduction problem's equations in the solver's variables y = (θ, z, q, ν̄_cum), θ = ln T,
+// ν = ν_pole σ(z). See conduction.hpp for the derivation.
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "knudsen/bvp/conduction.hpp"
+#include "knudsen/common/error.hpp"
+
+namespace knudsen::conduction {
+
+void validate(const Parameters& p) {
+  if (!(p.nu_bar > 0.0 && p.nu_bar < theory::random_close_packing)) {
+    throw InputError(fmt::format(
+        "--nu-bar (mean solids fraction) must be in (0, 0.64), below random close packing; got {}",
+        p.nu_bar));
+  }
+  if (!(p.restitution > 0.0 && p.restitution <= 1.0)) {
+    throw InputError(
+        fmt::format("--e (coefficient of restitution) must be in (0, 1], got {}", p.restitution));
+  }
+  if (!(p.temperature_ratio > 0.0) || !std::isfinite(p.temperature_ratio)) {
+    throw InputError(
+        fmt::format("--ratio (T_H/T_C) must be positive, got {}", p.temperature_ratio));
+  }
+  if (!(p.L_over_d > 1.0) || !std::isfinite(p.L_over_d)) {
+    throw InputError(fmt::format("--L-over-d must be greater than 1, got {}", p.L_over_d));
+  }
+  if (!theory::closure_registry().contains(p.theory)) {
+    throw_unknown_name("theory", p.theory, theory::closure_names());
+  }
+  if (!theory::radial_distribution_registry().contains(p.radial_distribution)) {
+    throw_unknown_name("radial distribution function", p.radial_distribution,
+                       theory::radial_distribution_names());
+  }
+}
+
+std::string describe(const Parameters& p) {
+  return fmt::format("theory {}, nu-bar {}, e {}, ratio {}, L/d {}, g0 {}", p.theory, p.nu_bar,
+                     p.restitution, p.temperature_ratio, p.L_over_d, p.radial_distribution);
+}
+
+ConductionProblem::ConductionProblem(const Parameters& parameters) : parameters_(parameters) {
+  validate(parameters_);
+  closure_ = theory::make_closure(parameters_.theory,
+                                  {.restitution = parameters_.restitution,
+                                   .diameter = 1.0 / parameters_.L_over_d,
+                                   .radial_distribution = parameters_.radial_distribution});
+  pole_ = closure_->radial_distribution().pole();
+  dn_dnu_ = closure_->number_density(1.0);
+  log_ratio_ = std::log(parameters_.temperature_ratio);
+}
+
+namespace {
+
+// σ(z) and 1 − σ(z), each without cancellation.
+void logistic(double z, double& sigma, double& complement) {
+  if (z >= 0.0) {
+    const double e = std::exp(-z);
+    sigma = 1.0 / (1.0 + e);
+    complement = e / (1.0 + e);
+  } else {
+    const double e = std::exp(z);
+    sigma = e / (1.0 + e);
+    complement = 1.0 / (1.0 + e);
+  }
+}
+
+}  // namespace
+
+double ConductionProblem::packing_fraction(double z) const {
+  double sigma, complement;
+  logistic(z, sigma, complement);
+  return pole_ * sigma;
+}
+
+double ConductionProblem::packing_variable(double nu) const {
+  const double s = nu / pole_;
+  return std::log(s) - std::log1p(-s);
+}
+
+std::array<double, 4> ConductionProblem::variables(double T, double nu, double q,
+                                                   double nu_cum) const {
+  return {std::log(T), packing_variable(nu), q, nu_cum};
+}
+
+template <bool with_jacobian>
+void ConductionProblem::evaluate(std::span<const double> y, std::span<double> f,
+                                 std::span<double> J) const {
+  const double theta = y[log_temperature], z = y[packing], q = y[heat_flux];
+  const double T = std::exp(theta);
+  double sigma, complement;
+  logistic(z, sigma, complement);
+  const double nu = pole_ * sigma;
+  const double nu_z = pole_ * sigma * complement;  // dν/dz
+  if (!(nu > 0.0 && nu < pole_) || !(T > 0.0) || !std::isfinite(T)) {
+    for (double& v : f) v = NAN;  // outside the closure's domain in double precision
+    return;
+  }
+  const theory::Coefficients c = closure_->evaluate(nu, T);
+  const auto& K = c.conductivity;
+  const auto& M = c.dn_coefficient;
+  const auto& P = c.pressure;
+  const auto& gamma = c.dissipation;
+  // eq 17: dν/dx = −r dT/dx with r = P_T/P_ν
+  const double r = P.d_T / P.d_nu;
+  // eqs 7/8 with eq 17: q = −A dT/dx, A = K − M (dn/dν) r
+  const double A = K.value - dn_dnu_ * M.value * r;
+  const double dT_dx = -q / A;
+  f[log_temperature] = dT_dx / T;  // θ' = T'/T
+  f[packing] = -r * dT_dx / nu_z;  // z' = ν'/(dν/dz)
+  f[heat_flux] = -gamma.value;     // eq 18
+  f[cumulative] = nu;              // eq 24
+  if constexpr (with_jacobian) {
+    const double r_nu = (P.d_nu_T * P.d_nu - P.d_T * P.d_nu_nu) / (P.d_nu * P.d_nu);
+    const double r_T = (P.d_T_T * P.d_nu - P.d_T * P.d_nu_T) / (P.d_nu * P.d_nu);
+    const double A_nu = K.d_nu - dn_dnu_ * (M.d_nu * r + M.value * r_nu);
+    const double A_T = K.d_T - dn_dnu_ * (M.d_T * r + M.value * r_T);
+    const double nu_zz_over_nu_z = complement - sigma;  // (d²ν/dz²)/(dν/dz)
+    const double f_theta = f[log_temperature], f_z = f[packing];
+    auto at = [&](int row, int column) -> double& { return J[row * 4 + column]; };
+    for (double& v : J) v = 0.0;
+    // ∂/∂θ = T ∂/∂T, ∂/∂z = (dν/dz) ∂/∂ν
+    at(log_temperature, log_temperature) = -f_theta * (1.0 + T * A_T / A);
+    at(log_temperature, packing) = -f_theta * A_nu * nu_z / A;
+    at(log_temperature, heat_flux) = -1.0 / (T * A);
+    at(packing, log_temperature) = T * q * (r_T * A - r * A_T) / (A * A * nu_z);
+    at(packing, packing) = q * (r_nu * A - r * A_nu) / (A * A) - f_z * nu_zz_over_nu_z;
+    at(packing, heat_flux) = r / (A * nu_z);
+    at(heat_flux, log_temperature) = -T * gamma.d_T;
+    at(heat_flux, packing) = -nu_z * gamma.d_nu;
+    at(cumulative, packing) = nu_z;
+  }
+}
+
+void ConductionProblem::rhs(double, std::span<const double> y, std::span<double> f) const {
+  evaluate<false>(y, f, {});
+}
+
+void ConductionProblem::rhs_jacobian(double, std::span<const double> y, std::span<double> f,
+                                     std::span<double> dfdy) const {
+  evaluate<true>(y, f, dfdy);
+}
+
+// eqs 25, 27: T(0) = T_C = 1 (θ = 0), ν̄_cum(0) = 0
+void ConductionProblem::left_boundary(std::span<const double> ya, std::span<double> g) const {
+  g[0] = ya[log_temperature];
+  g[1] = ya[cumulative];
+}
+
+// eqs 26, 28: T(1) = T_H/T_C, ν̄_cum(1) = ν̄
+void ConductionProblem::right_boundary(std::span<const double> yb, std::span<double> g) const {
+  g[0] = yb[log_temperature] - log_ratio_;
+  g[1] = yb[cumulative] - parameters_.nu_bar;
+}
+
+void ConductionProblem::left_boundary_jacobian(std::span<const double>,
+                                               std::span<double> dg) const {
+  for (double& v : dg) v = 0.0;
+  dg[0 * 4 + log_temperature] = 1.0;
+  dg[1 * 4 + cumulative] = 1.0;
+}
+
+void ConductionProblem::right_boundary_jacobian(std::span<const double>,
+                                                std::span<double> dg) const {
+  for (double& v : dg) v = 0.0;
+  dg[0 * 4 + log_temperature] = 1.0;
+  dg[1 * 4 + cumulative] = 1.0;
+}
+
+}  // namespace knudsen::conduction

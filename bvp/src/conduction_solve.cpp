@@ -1,0 +1,297 @@
+// How the conduction problem is solved (directly, from a neighbour, or by continuation from the
+// uniform elastic state) and checked (mass, energy, close packing, precision near g0's pole).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "knudsen/bvp/conduction.hpp"
+#include "knudsen/bvp/mesh.hpp"
+#include "knudsen/common/error.hpp"
+
+namespace knudsen::conduction {
+
+State state_at(const ConductionProblem& problem, const bvp::Solution& solution, double x) {
+  double y[4];
+  solution.evaluate(x, y);
+  return {x, std::exp(y[log_temperature]), problem.packing_fraction(y[packing]), y[heat_flux],
+          y[cumulative]};
+}
+
+std::vector<State> profile(const Result& result, int points) {
+  const ConductionProblem problem(result.parameters);
+  std::vector<double> x;
+  if (points >= 2) {
+    for (int k = 0; k < points; ++k) x.push_back(static_cast<double>(k) / (points - 1));
+  } else {
+    x = result.solution.mesh();
+  }
+  std::vector<State> states;
+  states.reserve(x.size());
+  for (double position : x) states.push_back(state_at(problem, result.solution, position));
+  return states;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// 8-point Gauss–Legendre on [0, 1].
+constexpr std::array<double, 8> gauss_t{
+    0.019855071751231856, 0.10166676129318664, 0.2372337950418355, 0.4082826787521751,
+    0.5917173212478249,   0.7627662049581645,  0.8983332387068134, 0.9801449282487681};
+constexpr std::array<double, 8> gauss_w{
+    0.05061426814518813, 0.11119051722668724, 0.15685332293894364, 0.18134189168918100,
+    0.18134189168918100, 0.15685332293894364, 0.11119051722668724, 0.05061426814518813};
+
+}  // namespace
+
+Checks check(const ConductionProblem& problem, const bvp::Solution& solution) {
+  Checks checks;
+  const auto& mesh = solution.mesh();
+  double mass = 0.0, dissipation = 0.0;
+  checks.min_T = std::numeric_limits<double>::infinity();
+  double first_dense = NAN, last_dense = NAN;
+  const auto visit = [&](double x, const State& s) {
+    if (s.nu > checks.max_nu) {
+      checks.max_nu = s.nu;
+      checks.x_max_nu = x;
+    }
+    if (s.T < checks.min_T) {
+      checks.min_T = s.T;
+      checks.x_min_T = x;
+    }
+    if (s.nu > theory::random_close_packing) {
+      if (std::isnan(first_dense)) first_dense = x;
+      last_dense = x;
+    }
+  };
+  for (std::size_t i = 0; i + 1 < mesh.size(); ++i) {
+    const double h = mesh[i + 1] - mesh[i];
+    visit(mesh[i], state_at(problem, solution, mesh[i]));
+    for (std::size_t k = 0; k < gauss_t.size(); ++k) {
+      const double x = mesh[i] + gauss_t[k] * h;
+      const State s = state_at(problem, solution, x);
+      visit(x, s);
+      mass += gauss_w[k] * h * s.nu;
+      dissipation += gauss_w[k] * h * problem.closure().evaluate(s.nu, s.T).dissipation.value;
+    }
+  }
+  const State left = state_at(problem, solution, 0.0), right = state_at(problem, solution, 1.0);
+  visit(1.0, right);
+  checks.mass_defect = mass - problem.parameters().nu_bar;
+  const double scale = std::max({std::abs(left.q), std::abs(right.q), dissipation, 1e-300});
+  checks.energy_defect = (dissipation - (left.q - right.q)) / scale;
+  if (!std::isnan(first_dense))
+    checks.beyond_close_packing = std::make_pair(first_dense, last_dense);
+  return checks;
+}
+
+namespace {
+
+// The straight path between two parameter sets: 1 − e² and ν̄ linear, T_H/T_C and L/d geometric.
+Parameters between(const Parameters& a, const Parameters& b, double lambda) {
+  Parameters p = b;
+  const double dissipation = (1 - lambda) * (1 - a.restitution * a.restitution) +
+                             lambda * (1 - b.restitution * b.restitution);
+  p.restitution = lambda >= 1.0 ? b.restitution : std::sqrt(std::max(0.0, 1 - dissipation));
+  p.nu_bar = lambda >= 1.0 ? b.nu_bar : (1 - lambda) * a.nu_bar + lambda * b.nu_bar;
+  p.temperature_ratio = lambda >= 1.0 ? b.temperature_ratio
+                                      : std::exp((1 - lambda) * std::log(a.temperature_ratio) +
+                                                 lambda * std::log(b.temperature_ratio));
+  p.L_over_d = lambda >= 1.0
+                   ? b.L_over_d
+                   : std::exp((1 - lambda) * std::log(a.L_over_d) + lambda * std::log(b.L_over_d));
+  return p;
+}
+
+bvp::Family path(const Parameters& from, const Parameters& to) {
+  return {[from, to](double lambda) -> std::shared_ptr<const bvp::Problem> {
+            return std::make_shared<ConductionProblem>(between(from, to, lambda));
+          },
+          [from, to](double lambda) {
+            const Parameters p = between(from, to, lambda);
+            std::vector<std::string> parts;
+            if (from.restitution != to.restitution)
+              parts.push_back(fmt::format("e = {:.6g}", p.restitution));
+            if (from.temperature_ratio != to.temperature_ratio) {
+              parts.push_back(fmt::format("T_H/T_C = {:.6g}", p.temperature_ratio));
+            }
+            if (from.nu_bar != to.nu_bar) parts.push_back(fmt::format("nu-bar = {:.6g}", p.nu_bar));
+            if (from.L_over_d != to.L_over_d)
+              parts.push_back(fmt::format("L/d = {:.6g}", p.L_over_d));
+            return fmt::format("lambda = {:.4g} ({})", lambda, fmt::join(parts, ", "));
+          }};
+}
+
+// The exact solution at e = 1, T_H/T_C = 1: T = 1, ν = ν̄, q = 0, ν̄_cum = ν̄ x.
+bvp::Solution uniform_elastic(const Parameters& parameters, const bvp::SolverOptions& options) {
+  Parameters elastic = parameters;
+  elastic.restitution = 1.0;
+  elastic.temperature_ratio = 1.0;
+  const ConductionProblem problem(elastic);
+  const double z = problem.packing_variable(parameters.nu_bar);
+  const double nu_bar = parameters.nu_bar;
+  bvp::SolverOptions quick = options;
+  quick.estimate_error = false;
+  return bvp::solve_on_mesh(problem,
+                            bvp::guess_from(problem, 4,
+                                            [z, nu_bar](double x, std::span<double> y) {
+                                              y[log_temperature] = 0.0;
+                                              y[packing] = z;
+                                              y[heat_flux] = 0.0;
+                                              y[cumulative] = nu_bar * x;
+                                            }),
+                            quick);
+}
+
+// A linear temperature profile at uniform ν̄ with the heat flux of Fourier's law there.
+bvp::Guess linear_guess(const ConductionProblem& problem) {
+  const Parameters& p = problem.parameters();
+  const double log_ratio = std::log(p.temperature_ratio);
+  const double z = problem.packing_variable(p.nu_bar);
+  const double T_mean = 0.5 * (1.0 + p.temperature_ratio);
+  double y[4] = {std::log(T_mean), z, 0.0, 0.0}, f[4];
+  problem.rhs(0.5, y, f);
+  // with q = 0 the rhs gives no conductivity; use K_eff from a unit flux instead
+  y[heat_flux] = 1.0;
+  problem.rhs(0.5, y, f);
+  const double conductivity = -1.0 / (f[log_temperature] * T_mean);  // θ' = −q/(T K_eff)
+  const double q = -conductivity * (p.temperature_ratio - 1.0);
+  const double nu_bar = p.nu_bar;
+  return bvp::guess_from(problem, 10, [=](double x, std::span<double> v) {
+    v[log_temperature] = x * log_ratio;
+    v[packing] = z;
+    v[heat_flux] = std::isfinite(q) ? q : 0.0;
+    v[cumulative] = nu_bar * x;
+  });
+}
+
+void add_warnings(const ConductionProblem& problem, Result& result, double tolerance) {
+  const Checks& checks = result.checks;
+  const double pole = problem.pole();
+  if (checks.beyond_close_packing && pole > theory::random_close_packing) {
+    result.warnings.push_back(fmt::format(
+        "WARNING: nu exceeds random close packing (0.64) for x in [{:.4f}, {:.4f}] (max nu = "
+        "{:.6g} at x = {:.4f}, T there {:.3g}): {} is outside its physical range there. The "
+        "profile solves the equations as written; a g0 that diverges at 0.64 (--g0 lun-savage or "
+        "torquato) keeps nu physical.",
+        checks.beyond_close_packing->first, checks.beyond_close_packing->second, checks.max_nu,
+        checks.x_max_nu, state_at(problem, result.solution, checks.x_max_nu).T,
+        problem.parameters().radial_distribution));
+  }
+  // The closure receives ν as a double: within δ = ν_pole − ν of the pole its (1 − ν/ν_pole)
+  // carries a relative rounding error ε ν/δ, and g0 ~ (1 − ν/ν_pole)^−k about k times that.
+  const double gap = pole - checks.max_nu;
+  const double rounding = 3.0 * std::numeric_limits<double>::epsilon() * checks.max_nu / gap;
+  if (rounding > 0.1 * tolerance) {
+    result.warnings.push_back(fmt::format(
+        "WARNING: nu comes within {:.2e} of g0's pole ({}) at x = {:.4f}: double precision gives "
+        "the closure only about {:.0e} relative accuracy there, which the error estimate does not "
+        "include.",
+        gap, pole, checks.x_max_nu, rounding));
+  }
+}
+
+// Why the last state a failed continuation reached may be out of reach of double precision or of
+// a smooth discretisation.
+std::string diagnose(const ConductionProblem& problem, const std::optional<bvp::Solution>& reached,
+                     double tolerance) {
+  std::string hints;
+  const Parameters& p = problem.parameters();
+  if (reached) {
+    const Parameters& q = p;
+    const Checks checks = check(ConductionProblem(q), *reached);
+    const double gap = problem.pole() - checks.max_nu;
+    const double rounding = 3.0 * std::numeric_limits<double>::epsilon() * checks.max_nu / gap;
+    if (rounding > 0.1 * tolerance) {
+      hints += fmt::format(
+          " [On the way, nu came within {:.2e} of g0's pole ({}) at x = {:.4f} (T there {:.2e}): "
+          "double precision gives the closure only about {:.0e} relative accuracy there, so the "
+          "profile cannot be computed to the tolerance {:.0e}; a larger --tol may be met.]",
+          gap, problem.pole(), checks.x_max_nu, checks.min_T, rounding, tolerance);
+    }
+  }
+  if (p.radial_distribution == "torquato") {
+    hints +=
+        " [torquato's g0 has a kink at nu = 0.49, where dP/dnu and so dnu/dx jump: a "
+        "profile that crosses it cannot be resolved by a smooth collocation polynomial; "
+        "--g0 lun-savage is smooth.]";
+  }
+  return hints;
+}
+
+}  // namespace
+
+Result solve(const Parameters& parameters, const bvp::SolverOptions& options,
+             const Result* neighbour) {
+  validate(parameters);
+  const auto started = Clock::now();
+  const auto problem = std::make_shared<ConductionProblem>(parameters);
+  Result result;
+  result.parameters = parameters;
+  std::string failures;
+  bool solved = false;
+  std::optional<bvp::Solution> last_reached;
+  if (neighbour) {
+    try {
+      result.solution = bvp::solve(*problem, bvp::guess_from(neighbour->solution), options);
+      result.strategy = "from the neighbouring solution";
+      solved = true;
+    } catch (const SolverError& error) {
+      failures += fmt::format("from the neighbour: {}; ", error.what());
+    }
+    if (!solved) {
+      try {
+        result.solution = bvp::continuation(path(neighbour->parameters, parameters), 0.0, 1.0,
+                                            neighbour->solution, options);
+        result.strategy = fmt::format("continuation from the neighbouring solution in {} steps",
+                                      result.solution.statistics.continuation_steps);
+        solved = true;
+      } catch (const SolverError& error) {
+        failures += fmt::format("continuing from the neighbour: {}; ", error.what());
+      }
+    }
+  } else {
+    try {
+      result.solution = bvp::solve(*problem, linear_guess(*problem), options);
+      result.strategy = "Newton from a linear profile";
+      solved = true;
+    } catch (const SolverError& error) {
+      failures += fmt::format("from a linear profile: {}; ", error.what());
+    }
+  }
+  if (!solved) {
+    Parameters elastic = parameters;
+    elastic.restitution = 1.0;
+    elastic.temperature_ratio = 1.0;
+    bvp::ContinuationOptions continuation;
+    continuation.on_step = [&](double, const bvp::Solution& solution) { last_reached = solution; };
+    try {
+      result.solution =
+          bvp::continuation(path(elastic, parameters), 0.0, 1.0,
+                            uniform_elastic(parameters, options), options, continuation);
+      result.strategy = fmt::format("continuation from the uniform elastic state in {} steps",
+                                    result.solution.statistics.continuation_steps);
+      solved = true;
+    } catch (const SolverError& error) {
+      failures += fmt::format("continuation from the uniform elastic state: {}", error.what());
+    }
+  }
+  if (!solved) {
+    throw SolverError(fmt::format("no solution for {}: {}{}", describe(parameters), failures,
+                                  diagnose(*problem, last_reached, options.tolerance)));
+  }
+  result.solution.statistics.seconds =
+      std::chrono::duration<double>(Clock::now() - started).count();
+  result.checks = check(*problem, result.solution);
+  add_warnings(*problem, result, options.tolerance);
+  return result;
+}
+
+}  // namespace knudsen::conduction
