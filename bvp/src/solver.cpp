@@ -13,7 +13,8 @@ namespace knudsen::bvp {
 
 Guess guess_from(const Solution& solution) {
   auto kept = std::make_shared<const Solution>(solution);
-  return {solution.mesh(), [kept](double x, std::span<double> y) { kept->evaluate(x, y); }};
+  const auto& mesh = solution.adapted_mesh.empty() ? solution.mesh() : solution.adapted_mesh;
+  return {mesh, [kept](double x, std::span<double> y) { kept->evaluate(x, y); }};
 }
 
 Guess guess_from(const Problem& problem, int intervals,
@@ -152,15 +153,27 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
   }
 
   double residual = INFINITY, error = INFINITY;
+  int coarsenings = 0;
+  constexpr int max_coarsenings = 4;
   for (int adaptation = 0;; ++adaptation) {
     const Solution& solution = current.solution;
     std::vector<double> next_mesh;
     const std::vector<double> indicator = residual_indicator(problem, solution);
     residual = maximum(indicator);
     std::vector<double> last_indicator;
+    std::vector<double> coarser;
+    if (residual <= tol && coarsenings < max_coarsenings) {
+      // A guess can come on a mesh finer than needed (a neighbour's solution, a halved mesh):
+      // drop the nodes the residual does not need before paying for the error estimate.
+      coarser = adapt_mesh(mesh, indicator, tol, scheme.residual_order(), options.mesh);
+    }
     if (residual > tol) {  // 2. residual control
       next_mesh = adapt_mesh(mesh, indicator, tol, scheme.residual_order(), options.mesh);
       last_indicator = indicator;
+    } else if (!coarser.empty() && 4 * (coarser.size() - 1) < 3 * (mesh.size() - 1)) {
+      next_mesh = std::move(coarser);
+      last_indicator.assign(indicator.size(), 0.0);
+      ++coarsenings;
     } else if (!options.estimate_error) {
       Solution accepted = solution;
       statistics.converged = true;
@@ -190,6 +203,7 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
         statistics.mesh_adaptations = adaptation;
         statistics.seconds = std::chrono::duration<double>(Clock::now() - start).count();
         accepted.statistics = statistics;
+        accepted.adapted_mesh = mesh;
         return accepted;
       }
       // The nodal error is global: it is made where the residual is large and carried along, so

@@ -52,6 +52,9 @@ class Solution {
   std::vector<double> component(int c, const std::vector<double>& x) const;
 
   SolveStatistics statistics;
+  // The mesh the adaptation settled on (the returned solution lives on it halved, after the error
+  // estimate): where a solve started from this solution begins. Empty if not adapted.
+  std::vector<double> adapted_mesh;
 
  private:
   int locate(double x, double& t) const;  // interval index and local coordinate t ∈ [0, 1]
