@@ -21,3 +21,4 @@ knudsen_add_test(test_conduction SOURCES bvp/test_conduction.cpp DEPENDS knudsen
 # End-to-end: the knudsen executable on files, checked by a shell script.
 add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TARGET_FILE:knudsen>
                                ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_bvp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bvp.sh $<TARGET_FILE:knudsen>)

@@ -1,0 +1,308 @@
+// knudsen bvp: the conduction problem of paper Section 3.2 (T, ν, q, ν̄_cum between two thermal
+// walls), one case or a parameter sweep with each point continued from its neighbour.
+
+#include <charconv>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "knudsen/bvp/conduction.hpp"
+#include "knudsen/common/atomic_file.hpp"
+#include "knudsen/common/csv.hpp"
+#include "knudsen/common/error.hpp"
+
+namespace knudsen::cli {
+
+namespace {
+
+struct BvpOptions {
+  std::string theory;
+  std::optional<double> nu_bar, e, ratio, L_over_d;
+  std::string g0 = "carnahan-starling";
+  double tol = 1e-6;
+  int order = 6;
+  int points = 0;
+  std::string output;
+  std::string sweep;
+  std::string command_line;
+};
+
+// --sweep NAME=FROM:TO:COUNT
+struct Sweep {
+  std::string name;
+  std::vector<double> values;
+};
+
+double parse_number(std::string_view text, std::string_view what) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || text.empty()) {
+    throw InputError(fmt::format("--sweep: {} '{}' is not a number", what, text));
+  }
+  return value;
+}
+
+Sweep parse_sweep(const std::string& spec) {
+  const auto equals = spec.find('=');
+  const auto first_colon = spec.find(':', equals == std::string::npos ? 0 : equals);
+  const auto second_colon =
+      first_colon == std::string::npos ? first_colon : spec.find(':', first_colon + 1);
+  if (equals == std::string::npos || first_colon == std::string::npos ||
+      second_colon == std::string::npos) {
+    throw InputError(fmt::format("--sweep must read NAME=FROM:TO:COUNT, got '{}'", spec));
+  }
+  Sweep sweep;
+  sweep.name = spec.substr(0, equals);
+  if (sweep.name != "nu-bar" && sweep.name != "e" && sweep.name != "ratio" &&
+      sweep.name != "L-over-d") {
+    throw InputError(fmt::format(
+        "--sweep: unknown parameter '{}'; valid names: nu-bar, e, ratio, L-over-d", sweep.name));
+  }
+  const std::string_view view(spec);
+  const double from = parse_number(view.substr(equals + 1, first_colon - equals - 1), "FROM");
+  const double to =
+      parse_number(view.substr(first_colon + 1, second_colon - first_colon - 1), "TO");
+  const double count = parse_number(view.substr(second_colon + 1), "COUNT");
+  if (!(count >= 1) || count != std::floor(count) || count > 100000) {
+    throw InputError(fmt::format("--sweep: COUNT must be a whole number from 1 to 100000, got {}",
+                                 view.substr(second_colon + 1)));
+  }
+  const int n = static_cast<int>(count);
+  for (int k = 0; k < n; ++k)
+    sweep.values.push_back(n == 1 ? from : from + (to - from) * k / (n - 1));
+  return sweep;
+}
+
+conduction::Parameters base_parameters(const BvpOptions& options, const std::string& swept) {
+  const auto require = [&](const std::optional<double>& value, const std::string& name) {
+    if (value) return *value;
+    if (name == swept) return 0.0;  // set per point
+    throw InputError(fmt::format("--{} is required (unless it is the --sweep parameter)", name));
+  };
+  conduction::Parameters p;
+  p.theory = options.theory;
+  p.nu_bar = require(options.nu_bar, "nu-bar");
+  p.restitution = require(options.e, "e");
+  p.temperature_ratio = require(options.ratio, "ratio");
+  p.L_over_d = require(options.L_over_d, "L-over-d");
+  p.radial_distribution = options.g0;
+  return p;
+}
+
+void set(conduction::Parameters& p, const std::string& name, double value) {
+  if (name == "nu-bar") p.nu_bar = value;
+  if (name == "e") p.restitution = value;
+  if (name == "ratio") p.temperature_ratio = value;
+  if (name == "L-over-d") p.L_over_d = value;
+}
+
+bvp::SolverOptions solver_options(const BvpOptions& options) {
+  if (!(options.tol > 0.0) || !std::isfinite(options.tol)) {
+    throw InputError(fmt::format("--tol must be positive, got {}", options.tol));
+  }
+  if (options.order != 4 && options.order != 6 && options.order != 8) {
+    throw InputError(fmt::format("--order must be 4, 6 or 8, got {}", options.order));
+  }
+  if (options.points != 0 && options.points < 2) {
+    throw InputError(fmt::format("--points must be at least 2, got {}", options.points));
+  }
+  bvp::SolverOptions solver;
+  solver.tolerance = options.tol;
+  solver.order = options.order;
+  return solver;
+}
+
+Table profile_table(const conduction::Result& result, const BvpOptions& options) {
+  const auto& s = result.solution.statistics;
+  Table table({"x", "T", "nu", "q", "nu_cum"}, options.output.empty() ? "stdout" : options.output);
+  table.comments = {
+      options.command_line,
+      fmt::format("{}; Lobatto IIIA order {}, tol {}", conduction::describe(result.parameters),
+                  options.order, options.tol),
+      fmt::format("converged ({}): {} mesh nodes, error estimate {:.2e}, residual {:.2e}",
+                  result.strategy, result.solution.mesh().size(), s.error_estimate,
+                  s.residual_estimate),
+      "units: m = 1, x in units of L, T in units of T_C; q is the heat flux (eqs 7/8), nu_cum the "
+      "cumulative mean solids fraction (eq 24)",
+      options.points >= 2
+          ? fmt::format("{} uniform points from the collocation polynomial", options.points)
+          : std::string("at the solver's mesh nodes"),
+  };
+  for (const auto& warning : result.warnings) table.comments.push_back(warning);
+  for (const auto& state : conduction::profile(result, options.points)) {
+    table.add_row({state.x, state.T, state.nu, state.q, state.nu_cum});
+  }
+  return table;
+}
+
+void write_table(const Table& table, const std::string& path) {
+  if (path.empty()) {
+    write_csv(std::cout, table);
+    std::cout.flush();
+    return;
+  }
+  AtomicFile file(path);
+  write_csv(file.stream(), table);
+  file.commit();
+}
+
+void print_summary(const conduction::Result& result) {
+  const auto& s = result.solution.statistics;
+  const auto left = conduction::profile(result, 2).front(),
+             right = conduction::profile(result, 2).back();
+  std::cerr << fmt::format(
+      "knudsen bvp: converged ({})\n"
+      "  {}\n"
+      "  mesh nodes         {}\n"
+      "  error estimate     {:.2e}  (nodal values of ln T, z, q, nu_cum: max |dy|/(1 + |y|))\n"
+      "  residual estimate  {:.2e}\n"
+      "  Newton iterations  {} ({} Jacobians, {} continuation steps)\n"
+      "  wall time          {:.3f} ms\n"
+      "  q(0) = {:.10g}, q(L) = {:.10g}\n"
+      "  int nu dx / L - nu-bar = {:.2e};  energy balance (int gamma dx - (q(0) - q(L))) / "
+      "scale = {:.2e}\n",
+      result.strategy, conduction::describe(result.parameters), result.solution.mesh().size(),
+      s.error_estimate, s.residual_estimate, s.newton_iterations, s.jacobian_evaluations,
+      s.continuation_steps, 1e3 * s.seconds, left.q, right.q, result.checks.mass_defect,
+      result.checks.energy_defect);
+  for (const auto& warning : result.warnings) std::cerr << "knudsen bvp: " << warning << '\n';
+}
+
+void run_single(const BvpOptions& options) {
+  const conduction::Parameters parameters = base_parameters(options, "");
+  const bvp::SolverOptions solver = solver_options(options);
+  conduction::validate(parameters);
+  const conduction::Result result = conduction::solve(parameters, solver);
+  const Table table = profile_table(result, options);
+  write_table(table, options.output);
+  print_summary(result);
+}
+
+void run_sweep(const BvpOptions& options) {
+  const Sweep sweep = parse_sweep(options.sweep);
+  const conduction::Parameters base = base_parameters(options, sweep.name);
+  const bvp::SolverOptions solver = solver_options(options);
+  std::vector<conduction::Parameters> points;
+  for (double value : sweep.values) {
+    conduction::Parameters p = base;
+    set(p, sweep.name, value);
+    conduction::validate(p);  // every point before any solve: bad input writes nothing
+    points.push_back(p);
+  }
+  const std::filesystem::path directory = options.output;
+  if (!options.output.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(directory, error);
+    if (error || !std::filesystem::is_directory(directory)) {
+      throw InputError(fmt::format("-o {}: cannot create the directory ({})", options.output,
+                                   error ? error.message() : "a file of that name exists"));
+    }
+  }
+  Table summary(
+      {"nu_bar", "e", "ratio", "L_over_d", "converged", "nodes", "error_estimate", "T_0", "T_half",
+       "T_1", "nu_0", "nu_half", "nu_1", "q_0", "q_1", "mass_defect", "seconds"},
+      "summary");
+  summary.comments = {options.command_line,
+                      fmt::format("sweep of {} over {} points, each started from its neighbour; "
+                                  "Lobatto IIIA order {}, tol {}",
+                                  sweep.name, points.size(), options.order, options.tol),
+                      "T_half, nu_half at x = L/2; q_0, q_1 at the walls; a point that did not "
+                      "converge has converged = 0 and no profile"};
+  std::optional<conduction::Result> neighbour;
+  int failures = 0;
+  std::string first_failure;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const conduction::Parameters& p = points[k];
+    try {
+      conduction::Result result = conduction::solve(p, solver, neighbour ? &*neighbour : nullptr);
+      const auto states = conduction::profile(result, 3);  // x = 0, 1/2, 1
+      const auto& s = result.solution.statistics;
+      summary.add_row({p.nu_bar, p.restitution, p.temperature_ratio, p.L_over_d, 1.0,
+                       static_cast<double>(result.solution.mesh().size()), s.error_estimate,
+                       states[0].T, states[1].T, states[2].T, states[0].nu, states[1].nu,
+                       states[2].nu, states[0].q, states[2].q, result.checks.mass_defect,
+                       s.seconds});
+      for (const auto& warning : result.warnings) {
+        std::cerr << fmt::format("knudsen bvp: point {} ({} = {}): {}\n", k, sweep.name,
+                                 sweep.values[k], warning);
+      }
+      if (!options.output.empty()) {
+        BvpOptions single = options;
+        single.output = (directory / fmt::format("profile-{:04d}.csv", k)).string();
+        write_table(profile_table(result, single), single.output);
+      }
+      neighbour = std::move(result);
+    } catch (const SolverError& error) {
+      ++failures;
+      if (first_failure.empty()) {
+        first_failure =
+            fmt::format("point {} ({} = {}): {}", k, sweep.name, sweep.values[k], error.what());
+      }
+      std::cerr << fmt::format("knudsen bvp: point {} ({} = {}) did not converge: {}\n", k,
+                               sweep.name, sweep.values[k], error.what());
+      const double nan = NAN;
+      summary.add_row({p.nu_bar, p.restitution, p.temperature_ratio, p.L_over_d, 0.0, nan, nan, nan,
+                       nan, nan, nan, nan, nan, nan, nan, nan, nan});
+    }
+  }
+  write_table(summary, "");
+  if (!options.output.empty()) write_table(summary, (directory / "summary.csv").string());
+  double total = 0.0;
+  for (double seconds : summary.column("seconds")) total += std::isnan(seconds) ? 0.0 : seconds;
+  std::cerr << fmt::format("knudsen bvp: sweep of {} points: {} converged, {} failed, {:.1f} ms\n",
+                           points.size(), points.size() - failures, failures, 1e3 * total);
+  if (failures > 0) {
+    throw SolverError(fmt::format("{} of {} sweep points did not converge; the first: {}", failures,
+                                  points.size(), first_failure));
+  }
+}
+
+const bool registered = register_command(
+    {"bvp",
+     "Solve the conduction problem of Section 3.2 (T, nu, q, nu_cum between thermal walls), "
+     "one case or a --sweep",
+     [](CLI::App& app) -> std::function<void()> {
+       auto options = std::make_shared<BvpOptions>();
+       app.add_option("--theory", options->theory, "Closure: jenkins or garzo-dufty")->required();
+       app.add_option("--nu-bar", options->nu_bar, "Mean solids fraction, in (0, 0.64)");
+       app.add_option("--e", options->e, "Coefficient of restitution, in (0, 1]");
+       app.add_option("--ratio", options->ratio, "Wall temperature ratio T_H/T_C, > 0");
+       app.add_option("--L-over-d", options->L_over_d, "Domain width over particle diameter, > 1");
+       app.add_option("--tol", options->tol,
+                      "Tolerance on the collocation residual and on the error estimate")
+           ->capture_default_str();
+       app.add_option("--order", options->order,
+                      "Order of the Lobatto IIIA scheme: 4 (as bvp4c), 6 or 8")
+           ->capture_default_str();
+       app.add_option("--points", options->points,
+                      "Write N uniform points from x = 0 to 1 (the collocation polynomial) "
+                      "instead of the mesh nodes");
+       app.add_option("--g0", options->g0,
+                      "Radial distribution at contact: carnahan-starling, lun-savage, torquato")
+           ->capture_default_str();
+       app.add_option("--sweep", options->sweep,
+                      "NAME=FROM:TO:COUNT with NAME one of nu-bar, e, ratio, L-over-d: a "
+                      "parameter study, each point from its neighbour's solution");
+       app.add_option("-o,--output", options->output,
+                      "Output CSV (default stdout); with --sweep, a directory for the profiles");
+       return [options, &app] {
+         options->command_line = "knudsen bvp";
+         for (const auto* option : app.get_options()) {
+           if (option->count() == 0 || option->get_name() == "--help") continue;
+           options->command_line += " " + option->get_name();
+           for (const auto& value : option->results()) options->command_line += " " + value;
+         }
+         if (options->sweep.empty()) {
+           run_single(*options);
+         } else {
+           run_sweep(*options);
+         }
+       };
+     }});
+
+}  // namespace
+
+}  // namespace knudsen::cli

@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# End-to-end checks of `knudsen bvp`: the CSV and the summary, --points, --sweep with -o DIR, and
+# for each kind of bad input a message naming the parameter, exit status 2 and no output file;
+# a solver that gives up exits 3 and writes nothing.
+set -u
+knudsen=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+fig8a=(--theory garzo-dufty --nu-bar 0.15 --e 0.99 --ratio 1 --L-over-d 35)
+
+# --- one case (Fig. 8a): header, rows on the mesh from x = 0 to 1, summary on stderr
+"$knudsen" bvp "${fig8a[@]}" -o "$work/8a.csv" 2> "$work/summary.txt" || fail "bvp on Fig. 8a failed"
+header=$(grep -v '^#' "$work/8a.csv" | head -1)
+[ "$header" = "x,T,nu,q,nu_cum" ] || fail "header is '$header'"
+first=$(grep -v '^#' "$work/8a.csv" | sed -n 2p | cut -d, -f1)
+last=$(grep -v '^#' "$work/8a.csv" | tail -1 | cut -d, -f1)
+[ "$first" = "0" ] && [ "$last" = "1" ] || fail "x runs from $first to $last"
+for item in "converged" "mesh nodes" "error estimate" "Newton iterations" "wall time" "q(0) =" "q(L) =" "int nu dx / L - nu-bar ="; do
+  grep -qF "$item" "$work/summary.txt" || fail "summary lacks '$item': $(cat "$work/summary.txt")"
+done
+# T = 1 at both walls, symmetric, nu_cum(1) = nu-bar
+awk -F, '!/^#/ && $1 == "0" { if ($2 != 1) bad = 1 } !/^#/ && $1 == "1" { t = $2 - 1; n = $5 - 0.15; if (t*t > 1e-20 || n*n > 1e-20) bad = 1 } END { exit bad }' "$work/8a.csv" \
+  || fail "boundary conditions not met in the CSV"
+# stdout and -o give the same table
+"$knudsen" bvp "${fig8a[@]}" > "$work/stdout.csv" 2> /dev/null || fail "bvp to stdout failed"
+# (all but the first comment line, which repeats the command)
+cmp -s <(tail -n +2 "$work/stdout.csv") <(tail -n +2 "$work/8a.csv") || fail "stdout and -o differ"
+
+# --- --points N: N uniform rows from 0 to 1 inclusive
+"$knudsen" bvp "${fig8a[@]}" --points 11 -o "$work/points.csv" 2> /dev/null || fail "--points failed"
+rows=$(grep -v '^#' "$work/points.csv" | tail -n +2 | wc -l)
+[ "$rows" -eq 11 ] || fail "--points 11 gave $rows rows"
+xs=$(grep -v '^#' "$work/points.csv" | tail -n +2 | cut -d, -f1 | tr '\n' ' ')
+[ "$xs" = "0 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1 " ] || fail "--points x values: $xs"
+
+# --- a dense case beyond random close packing: the warning is on stderr and in the file
+"$knudsen" bvp --theory jenkins --nu-bar 0.5 --e 0.9 --ratio 2 --L-over-d 35 -o "$work/dense.csv" 2> "$work/dense.txt" \
+  || fail "the dense case failed"
+grep -q "WARNING: nu exceeds random close packing" "$work/dense.txt" || fail "no close-packing warning on stderr"
+grep -q "^# WARNING: nu exceeds random close packing" "$work/dense.csv" || fail "no close-packing warning in the CSV"
+
+# --- --sweep with -o DIR: one summary row and one profile per point
+"$knudsen" bvp --theory jenkins --nu-bar 0.15 --ratio 1 --L-over-d 35 --sweep e=1:0.95:6 -o "$work/sweep" \
+  > "$work/sweep-stdout.csv" 2> "$work/sweep.txt" || fail "sweep failed: $(cat "$work/sweep.txt")"
+[ "$(ls "$work/sweep" | grep -c '^profile-')" -eq 6 ] || fail "sweep wrote $(ls "$work/sweep")"
+cmp -s "$work/sweep-stdout.csv" "$work/sweep/summary.csv" || fail "sweep summary differs between stdout and DIR"
+sweep_header=$(grep -v '^#' "$work/sweep/summary.csv" | head -1)
+[ "$sweep_header" = "nu_bar,e,ratio,L_over_d,converged,nodes,error_estimate,T_0,T_half,T_1,nu_0,nu_half,nu_1,q_0,q_1,mass_defect,seconds" ] \
+  || fail "sweep header is '$sweep_header'"
+converged=$(grep -v '^#' "$work/sweep/summary.csv" | tail -n +2 | cut -d, -f5 | sort -u)
+[ "$converged" = "1" ] || fail "not every sweep point converged"
+
+# --- bad input: message, exit 2, no output
+expect_error() {  # expect_error <fragment> <args...>
+  local fragment=$1
+  shift
+  rm -rf "$work/bad.csv"
+  "$knudsen" bvp "$@" -o "$work/bad.csv" > /dev/null 2> "$work/err.txt"
+  local status=$?
+  [ $status -eq 2 ] || fail "exit status $status (not 2) for '$fragment'"
+  grep -qF -- "$fragment" "$work/err.txt" || fail "message for '$fragment' was: $(cat "$work/err.txt")"
+  [ ! -e "$work/bad.csv" ] || fail "output left behind for '$fragment'"
+  return 0
+}
+ok=(--theory jenkins --e 0.9 --ratio 2 --L-over-d 35)
+expect_error "--nu-bar (mean solids fraction) must be in (0, 0.64)" "${ok[@]}" --nu-bar 0.7
+expect_error "--nu-bar (mean solids fraction) must be in (0, 0.64)" "${ok[@]}" --nu-bar 0
+expect_error "--e (coefficient of restitution) must be in (0, 1], got 1.5" --theory jenkins --nu-bar 0.1 --e 1.5 --ratio 2 --L-over-d 35
+expect_error "--e (coefficient of restitution) must be in (0, 1], got 0" --theory jenkins --nu-bar 0.1 --e 0 --ratio 2 --L-over-d 35
+expect_error "--ratio (T_H/T_C) must be positive, got -1" --theory jenkins --nu-bar 0.1 --e 0.9 --ratio -1 --L-over-d 35
+expect_error "--L-over-d must be greater than 1, got 1" --theory jenkins --nu-bar 0.1 --e 0.9 --ratio 2 --L-over-d 1
+expect_error "--tol must be positive, got 0" "${ok[@]}" --nu-bar 0.1 --tol 0
+expect_error "--order must be 4, 6 or 8, got 5" "${ok[@]}" --nu-bar 0.1 --order 5
+expect_error "--points must be at least 2" "${ok[@]}" --nu-bar 0.1 --points 1
+expect_error "unknown theory 'jenkin'; valid names: garzo-dufty, jenkins (did you mean 'jenkins'?)" --theory jenkin --nu-bar 0.1 --e 0.9 --ratio 2 --L-over-d 35
+expect_error "unknown radial distribution function 'cs'" "${ok[@]}" --nu-bar 0.1 --g0 cs
+expect_error "--nu-bar is required" --theory jenkins --e 0.9 --ratio 2 --L-over-d 35
+expect_error "--sweep: unknown parameter 'T'" "${ok[@]}" --nu-bar 0.1 --sweep T=1:2:3
+expect_error "--sweep must read NAME=FROM:TO:COUNT" "${ok[@]}" --nu-bar 0.1 --sweep e=0.9
+expect_error "--e (coefficient of restitution) must be in (0, 1], got 1.1" --theory jenkins --nu-bar 0.1 --ratio 2 --L-over-d 35 --sweep e=0.9:1.1:3
+# a failed run leaves an existing output untouched
+echo "precious" > "$work/keep.csv"
+"$knudsen" bvp "${ok[@]}" --nu-bar 0.9 -o "$work/keep.csv" 2> /dev/null
+[ "$(cat "$work/keep.csv")" = "precious" ] || fail "a failed run damaged an existing output file"
+
+# --- the solver gives up (double precision cannot meet the tolerance): exit 3, no profile
+rm -f "$work/plug.csv"
+"$knudsen" bvp --theory jenkins --nu-bar 0.1 --e 0.7 --ratio 1 --L-over-d 1000 --tol 1e-6 -o "$work/plug.csv" 2> "$work/plug.txt"
+status=$?
+[ $status -eq 3 ] || fail "exit status $status (not 3) when the solver gives up"
+grep -q "double precision" "$work/plug.txt" || fail "the refusal does not say why: $(cat "$work/plug.txt")"
+[ ! -e "$work/plug.csv" ] || fail "a profile was written although the solver gave up"
+
+if [ $failures -ne 0 ]; then
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all knudsen bvp checks passed"
