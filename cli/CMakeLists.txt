@@ -1,7 +1,9 @@
 # cli/: the `knudsen` executable; one file per subcommand, each registering itself.
 add_executable(knudsen
   main.cpp
+  bvp_command.cpp
   flux_command.cpp
   layer_command.cpp)
-target_link_libraries(knudsen PRIVATE knudsen::compare knudsen::theory knudsen::common CLI11::CLI11
-                                      fmt::fmt nlohmann_json::nlohmann_json knudsen_warnings)
+target_link_libraries(knudsen PRIVATE knudsen::conduction knudsen::compare knudsen::theory
+                                      knudsen::common CLI11::CLI11 fmt::fmt
+                                      nlohmann_json::nlohmann_json knudsen_warnings)

@@ -16,9 +16,13 @@ knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp compare/test
                  compare/test_reduced_domain.cpp
                  DEPENDS knudsen::compare knudsen::common)
 target_compile_definitions(test_compare PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+knudsen_add_test(test_bvp SOURCES bvp/test_scheme_and_mesh.cpp bvp/test_standard_problems.cpp
+                 DEPENDS knudsen::bvp)
+knudsen_add_test(test_conduction SOURCES bvp/test_conduction.cpp DEPENDS knudsen::conduction)
 
 # End-to-end: the knudsen executable on files, checked by a shell script.
 add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TARGET_FILE:knudsen>
                                ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_layer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_layer.sh $<TARGET_FILE:knudsen>
                                 ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_bvp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bvp.sh $<TARGET_FILE:knudsen>)
