@@ -1,2 +1,23 @@
-# md/: the event-driven molecular-dynamics engine and its strip measurements (paper Section 2).
-# Not yet built: see issue 4.
+# md/: the event-driven molecular-dynamics engine and its strip measurements (paper Section 2),
+# scenes (TOML), runs with checkpoints, and their output files (HDF5, CSV, JSON).
+# Wall laws register themselves from their own files; list new ones here.
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+
+knudsen_add_library(md
+  SOURCES
+    src/scene.cpp
+    src/state.cpp
+    src/event_calendar.cpp
+    src/engine.cpp
+    src/measurements.cpp
+    src/run.cpp
+    src/results.cpp
+    # files
+    src/output.cpp
+    src/run_file_hdf5.cpp
+    # wall laws
+    src/wall_law.cpp
+    src/thermal_wall.cpp
+    src/specular_wall.cpp
+  DEPENDS knudsen::common
+  PRIVATE_DEPENDS fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::HDF5)

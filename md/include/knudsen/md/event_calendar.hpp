@@ -1,0 +1,83 @@
+#pragma once
+// The event calendar: one event per particle, popped in order of (time, particle index).
+//
+// Two levels, after the fastest published event-driven codes (Paul 2007; Smallenburg 2022): only
+// the events that fall in the current short time bucket (a handful) sit in a small array searched
+// for its minimum; later events drop in O(1) into an unsorted ring of time buckets (doubly linked
+// lists), and events beyond the ring's horizon into an overflow list that is redistributed once per
+// revolution. Most events are rescheduled or invalidated before their bucket comes up, so they are
+// never sorted at all.
+//
+// The order of events depends only on their times and indices, never on the bucket width or the
+// history of the structure, so the calendar can be rebuilt (after a time-origin reset, or on
+// resume from a checkpoint) without changing the trajectory.
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace knudsen::md {
+
+class EventCalendar {
+ public:
+  // Empties the calendar and sizes it for n particles whose events are `times`, all ≥ now.
+  // Inserts every finite or infinite time in index order.
+  void rebuild(const std::vector<double>& times, double now);
+
+  // Schedules particle i at time t, replacing its previous event if it had one.
+  void schedule(std::int32_t i, double t) {
+    if (nodes_[static_cast<std::size_t>(i)].slot != not_scheduled) erase(i);
+    insert(i, t);
+  }
+  // Removes and returns the particle with the earliest event (ties: the lowest index).
+  std::int32_t pop();
+  double time(std::int32_t i) const { return nodes_[static_cast<std::size_t>(i)].time; }
+  bool scheduled(std::int32_t i) const {
+    return nodes_[static_cast<std::size_t>(i)].slot != not_scheduled;
+  }
+  std::size_t memory_bytes() const;
+  double bucket_width() const { return width_; }
+  std::size_t bucket_count() const { return ring_.size(); }
+
+ private:
+  static constexpr std::int32_t not_scheduled = -1;
+  static constexpr std::int32_t in_overflow = -2;
+  static constexpr std::int32_t in_current = -3;
+  struct Node {
+    double time = 0.0;
+    std::int32_t next = -1;  // bucket list links; in the current bucket, `prev` is the position
+    std::int32_t prev = -1;
+    std::int32_t slot = not_scheduled;  // ring bucket, or one of the codes above
+    std::int32_t unused = 0;
+  };
+  struct Entry {
+    double time;
+    std::int32_t id;
+  };
+  static bool earlier(const Entry& a, const Entry& b) {
+    return a.time < b.time || (a.time == b.time && a.id < b.id);
+  }
+
+  void insert(std::int32_t i, double t);
+  void erase(std::int32_t i);
+  void link(std::int32_t& head, std::int32_t i);
+  void unlink(std::int32_t& head, std::int32_t i);
+  void add_current(std::int32_t i);
+  void remove_current(std::size_t position);
+  void advance_bucket();
+  void redistribute_overflow();
+
+  std::vector<Node> nodes_;
+  std::vector<std::int32_t> ring_;  // heads of the bucket lists
+  std::int32_t overflow_ = -1;
+  std::vector<Entry> current_events_;  // the current bucket, unsorted
+  std::size_t ring_count_ = 0;         // events in the ring
+  std::size_t overflow_count_ = 0;
+  double origin_ = 0.0;
+  double width_ = 1.0;
+  double inverse_width_ = 1.0;
+  std::int64_t current_ = 0;  // absolute index of the current bucket
+  std::int64_t mask_ = 0;
+};
+
+}  // namespace knudsen::md

@@ -1,0 +1,386 @@
+#pragma once
+// The event loop: exact event-driven dynamics of hard spheres with cell lists, local clocks and
+// one event per particle (see docs/md.md). Three kinds of event:
+//   pair collision   — valid if the partner has not changed course since it was predicted
+//                      (its collision count is unchanged); otherwise stale, and only the
+//                      particle's collision prediction is redone;
+//   cell crossing    — the particle moves to the next cell and looks only at the newly adjacent
+//                      layer of 9 cells, keeping the collision it had already found;
+//   wall hit         — a crossing out of the grid in x, when there are walls.
+// The components (policies.hpp) decide what else happens; nothing here knows about files.
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
+
+#include "knudsen/md/pair_collision.hpp"
+#include "knudsen/md/policies.hpp"
+#include "knudsen/md/state.hpp"
+
+namespace knudsen::md {
+
+template <class Boundary, class Dissipation, class Observer>
+class EventLoop {
+ public:
+  EventLoop(EngineState& state, Boundary boundary, Dissipation dissipation, Observer& observer)
+      : s_(state), boundary_(std::move(boundary)), dissipation_(dissipation), observer_(observer) {}
+
+  // Predicts every particle's next event and fills the calendar (at the start of a run).
+  void predict_all() {
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      predict_collision(static_cast<std::int32_t>(i));
+      predict_crossing(static_cast<std::int32_t>(i));
+    }
+    rebuild_calendar();
+  }
+
+  void rebuild_calendar() {
+    std::vector<double> times(s_.size());
+    for (std::size_t i = 0; i < s_.size(); ++i) times[i] = event_time(s_.schedule[i]);
+    s_.calendar.rebuild(times, s_.now);
+  }
+
+  // Processes events until `pair_target` pair collisions have happened in all, or `max_events`
+  // events have been processed by this call. Stopping and resuming changes nothing.
+  void run(std::uint64_t pair_target, std::uint64_t max_events) {
+    for (std::uint64_t n = 0; s_.counters.pair_collisions < pair_target && n < max_events; ++n) {
+      step();
+      if (s_.counters.pair_collisions >= s_.next_origin_reset) reset_time_origin();
+    }
+  }
+
+  void step() {
+    const std::int32_t i = s_.calendar.pop();
+    const double t = s_.calendar.time(i);
+    s_.now = t;
+    ++s_.counters.events;
+    const Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
+    if (next.collision_time <= next.crossing_time) {
+      const std::int32_t j = next.partner;
+      if (s_.particles[static_cast<std::size_t>(j)].collisions == next.partner_collisions) {
+        collide(i, j, t);
+      } else {  // the partner changed course: look again (the crossing stays valid)
+        ++s_.counters.stale;
+        advance(i, t);
+        predict_collision(i);
+        reschedule(i);
+      }
+    } else {
+      cross(i, t);
+    }
+  }
+
+  // Subtracts the current time from every stored time, so that event times keep full precision
+  // in long runs. Done every few hundred collisions per particle, at a pair-collision count, so
+  // that a resumed run does it at the same events.
+  void reset_time_origin() {
+    const double t0 = s_.now;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      s_.particles[i].time -= t0;
+      Schedule& next = s_.schedule[i];
+      next.collision_time -= t0;
+      next.crossing_time -= t0;
+      for (double& t : next.axis_time) t -= t0;
+    }
+    if constexpr (Dissipation::dissipative) {
+      for (double& t : s_.last_collision) t -= t0;
+    }
+    if constexpr (Observer::active) observer_.shift_time(t0);
+    s_.time_origin += t0;
+    s_.now = 0.0;
+    s_.next_origin_reset = s_.counters.pair_collisions + origin_reset_interval();
+    rebuild_calendar();
+  }
+
+  std::uint64_t origin_reset_interval() const { return 128 * s_.size(); }
+
+ private:
+  static double event_time(const Schedule& next) {
+    return std::min(next.collision_time, next.crossing_time);
+  }
+
+  void advance(std::int32_t i, double t) {
+    Particle& p = s_.particles[static_cast<std::size_t>(i)];
+    p.position += (t - p.time) * p.velocity;
+    p.time = t;
+  }
+
+  void reschedule(std::int32_t i) {
+    s_.calendar.schedule(i, event_time(s_.schedule[static_cast<std::size_t>(i)]));
+  }
+
+  // ---- the three events
+
+  void collide(std::int32_t i, std::int32_t j, double t) {
+    advance(i, t);
+    advance(j, t);
+    Particle& a = s_.particles[static_cast<std::size_t>(i)];
+    Particle& b = s_.particles[static_cast<std::size_t>(j)];
+    const Vec3 r = b.position + image_shift(i, j) - a.position;
+    const double distance = norm(r);
+    const Vec3 k = (1.0 / distance) * r;  // from particle 1 (i) to particle 2 (j)
+    const double approach = dot(b.velocity - a.velocity, k);
+    // A pair predicted to touch approaches; it can fail to only by round-off, and then there is
+    // no collision: both simply look again.
+    if (approach < 0.0) {
+      const double e = dissipation_.restitution(s_, i, j, t);
+      const double dv = 0.5 * (1.0 + e) * approach;
+      const Vec3 va = a.velocity, vb = b.velocity;
+      a.velocity += dv * k;
+      b.velocity -= dv * k;
+      if constexpr (Observer::active) {
+        PairCollision c;
+        c.i = i;
+        c.j = j;
+        c.time = t;
+        c.position_i = a.position;
+        c.position_j = a.position + r;
+        c.normal = k;
+        c.distance = distance;
+        c.velocity_i_before = va;
+        c.velocity_j_before = vb;
+        c.energy_change_i = 0.5 * (norm2(a.velocity) - norm2(va));  // eq 6
+        c.energy_change_j = 0.5 * (norm2(b.velocity) - norm2(vb));
+        c.impulse = -dv;
+        c.energy_lost = 0.25 * (1.0 - e * e) * approach * approach;
+        observer_.on_pair_collision(s_, c);
+      }
+      ++a.collisions;
+      ++b.collisions;
+      ++s_.counters.pair_collisions;
+    }
+    predict_collision(i);
+    predict_crossing(i);
+    reschedule(i);
+    predict_collision(j);
+    predict_crossing(j);
+    reschedule(j);
+  }
+
+  void cross(std::int32_t i, double t) {
+    advance(i, t);
+    Particle& p = s_.particles[static_cast<std::size_t>(i)];
+    Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
+    const int axis = next.crossing >> 1;
+    const int step = (next.crossing & 1) ? 1 : -1;
+    const Geometry& g = s_.geometry;
+    int c = next.cell[axis] + step;
+    if constexpr (Boundary::has_walls) {
+      if (axis == 0 && (c < 0 || c >= g.cells[0])) {
+        hit_wall(i, c < 0 ? 0 : 1, t);
+        return;
+      }
+    }
+    ++s_.counters.crossings;
+    if (c < 0) {  // periodic: leave through the low face, enter through the high one
+      c = g.cells[axis] - 1;
+      p.position[axis] += g.box[axis];
+    } else if (c >= g.cells[axis]) {
+      c = 0;
+      p.position[axis] -= g.box[axis];
+    }
+    s_.unlink_from_cell(i);
+    next.cell[axis] = static_cast<std::int16_t>(c);
+    p.cell = g.cell_index(next.cell[0], next.cell[1], next.cell[2]);
+    s_.link_to_cell(i);
+    // Only the layer of cells that has just become adjacent can hold a new partner.
+    double best = next.collision_time - t;
+    if (axis == 0) {
+      scan_layer<0>(i, step, best);
+    } else if (axis == 1) {
+      scan_layer<1>(i, step, best);
+    } else {
+      scan_layer<2>(i, step, best);
+    }
+    predict_axis(i, axis);
+    choose_crossing(i);
+    reschedule(i);
+  }
+
+  void hit_wall(std::int32_t i, int side, double t) {
+    Particle& p = s_.particles[static_cast<std::size_t>(i)];
+    ++s_.counters.wall_hits;
+    const Vec3 before = p.velocity;
+    p.velocity = boundary_.emit(side, before, s_.random);
+    ++p.collisions;
+    if constexpr (Observer::active) {
+      observer_.on_wall_hit(s_, i, side, before, t);
+    }
+    predict_collision(i);
+    predict_crossing(i);
+    reschedule(i);
+  }
+
+  // ---- predictions
+
+  // The earliest collision of i (which is at s_.now) with anyone in the 27 surrounding cells.
+  void predict_collision(std::int32_t i) {
+    Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
+    next.collision_time = never;
+    double best = never;
+    scan_all(i, best);
+  }
+
+  // The 3 × 3 × 3 cells around a particle's cell, from the geometry's tables.
+  struct Neighbourhood {
+    const AxisNeighbours& x;
+    const AxisNeighbours& y;
+    const AxisNeighbours& z;
+  };
+
+  Neighbourhood neighbourhood(const Schedule& next) const {
+    const auto& table = s_.geometry.neighbours;
+    return {table[0][static_cast<std::size_t>(next.cell[0])],
+            table[1][static_cast<std::size_t>(next.cell[1])],
+            table[2][static_cast<std::size_t>(next.cell[2])]};
+  }
+
+  // Occupancy of the three cells of a row (offsets −1, 0, +1 in x), as bits 0–2.
+  std::uint32_t row_bits(const Neighbourhood& around, int base) const {
+    if (around.x.in_row) return s_.occupied_run(static_cast<std::size_t>(base + around.x.index[0]));
+    return static_cast<std::uint32_t>(
+               s_.is_occupied(static_cast<std::size_t>(base + around.x.index[0]))) |
+           static_cast<std::uint32_t>(
+               s_.is_occupied(static_cast<std::size_t>(base + around.x.index[1])))
+               << 1 |
+           static_cast<std::uint32_t>(
+               s_.is_occupied(static_cast<std::size_t>(base + around.x.index[2])))
+               << 2;
+  }
+
+  // Bits 9z + 3y + x of the cells that exist at all (walls remove x offsets; y, z are periodic).
+  static std::uint32_t existing(const Neighbourhood& around) {
+    return around.x.exists * ((1U << 0) | (1U << 3) | (1U << 6) | (1U << 9) | (1U << 12) |
+                              (1U << 15) | (1U << 18) | (1U << 21) | (1U << 24));
+  }
+
+  // All 27 cells around i: occupancy bits first, so that an empty cell costs a bit test.
+  void scan_all(std::int32_t i, double& best) {
+    const Neighbourhood around = neighbourhood(s_.schedule[static_cast<std::size_t>(i)]);
+    std::uint32_t occupied = 0;
+    for (int z = 0; z < 3; ++z) {
+      for (int y = 0; y < 3; ++y) {
+        occupied |= row_bits(around, around.z.index[static_cast<std::size_t>(z)] +
+                                         around.y.index[static_cast<std::size_t>(y)])
+                    << (9 * z + 3 * y);
+      }
+    }
+    if constexpr (Boundary::has_walls) occupied &= existing(around);
+    visit(i, around, occupied, best);
+  }
+
+  // The layer of 9 cells that has just become adjacent after a crossing along Axis, `step` = ±1.
+  template <int Axis>
+  void scan_layer(std::int32_t i, int step, double& best) {
+    const Neighbourhood around = neighbourhood(s_.schedule[static_cast<std::size_t>(i)]);
+    const auto k = static_cast<std::size_t>(step + 1);
+    std::uint32_t occupied = 0;
+    if constexpr (Axis == 0) {
+      if (!(around.x.exists >> k & 1U)) return;  // a wall is next
+      for (std::size_t z = 0; z < 3; ++z) {
+        for (std::size_t y = 0; y < 3; ++y) {
+          const auto cell =
+              static_cast<std::size_t>(around.z.index[z] + around.y.index[y] + around.x.index[k]);
+          occupied |= static_cast<std::uint32_t>(s_.is_occupied(cell)) << (9 * z + 3 * y + k);
+        }
+      }
+    } else if constexpr (Axis == 1) {
+      for (std::size_t z = 0; z < 3; ++z) {
+        occupied |= row_bits(around, around.z.index[z] + around.y.index[k]) << (9 * z + 3 * k);
+      }
+    } else {
+      for (std::size_t y = 0; y < 3; ++y) {
+        occupied |= row_bits(around, around.z.index[k] + around.y.index[y]) << (9 * k + 3 * y);
+      }
+    }
+    if constexpr (Boundary::has_walls) occupied &= existing(around);
+    visit(i, around, occupied, best);
+  }
+
+  // Tests i against every particle in the cells whose bits are set; records the soonest contact.
+  void visit(std::int32_t i, const Neighbourhood& around, std::uint32_t occupied, double& best) {
+    Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
+    const Particle& a = s_.particles[static_cast<std::size_t>(i)];
+    const double now = s_.now;
+    std::int32_t partner = -1;
+    while (occupied != 0) {
+      const auto bit = static_cast<unsigned>(std::countr_zero(occupied));
+      occupied &= occupied - 1;
+      const std::size_t x = bit % 3U, y = (bit / 3U) % 3U, z = bit / 9U;
+      const Vec3 image{around.x.shift[x], around.y.shift[y], around.z.shift[z]};
+      const int cell = around.z.index[z] + around.y.index[y] + around.x.index[x];
+      for (std::int32_t j = s_.cell_head[static_cast<std::size_t>(cell)]; j >= 0;
+           j = s_.cell_next[static_cast<std::size_t>(j)]) {
+        if (j != i &&
+            sooner_contact(a, s_.particles[static_cast<std::size_t>(j)], image, now, best)) {
+          partner = j;
+        }
+      }
+    }
+    if (partner >= 0) {
+      next.collision_time = now + best;
+      next.partner = partner;
+      next.partner_collisions = s_.particles[static_cast<std::size_t>(partner)].collisions;
+    }
+  }
+
+  // When i next crosses a face of its cell along `axis` (or touches a wall: the outer faces in x
+  // are then the contact planes). Round-off can put a centre a hair beyond a face; the delay is
+  // then 0.
+  void predict_axis(std::int32_t i, int axis) {
+    const Particle& p = s_.particles[static_cast<std::size_t>(i)];
+    Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
+    const double v = p.velocity[axis];
+    const auto& faces = s_.geometry.faces[static_cast<std::size_t>(axis)];
+    const auto c = static_cast<std::size_t>(next.cell[static_cast<std::size_t>(axis)]);
+    double t = never;
+    if (v > 0.0) {
+      t = p.time + std::max((faces[c + 1] - p.position[axis]) / v, 0.0);
+    } else if (v < 0.0) {
+      t = p.time + std::max((faces[c] - p.position[axis]) / v, 0.0);
+    }
+    next.axis_time[static_cast<std::size_t>(axis)] = t;
+  }
+
+  // The next crossing: the earliest of the three axes.
+  void choose_crossing(std::int32_t i) {
+    Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
+    int axis = 0;
+    if (next.axis_time[1] < next.axis_time[static_cast<std::size_t>(axis)]) axis = 1;
+    if (next.axis_time[2] < next.axis_time[static_cast<std::size_t>(axis)]) axis = 2;
+    next.crossing_time = next.axis_time[static_cast<std::size_t>(axis)];
+    const bool up = s_.particles[static_cast<std::size_t>(i)].velocity[axis] > 0.0;
+    next.crossing = static_cast<std::int8_t>(2 * axis + (up ? 1 : 0));
+  }
+
+  void predict_crossing(std::int32_t i) {
+    predict_axis(i, 0);
+    predict_axis(i, 1);
+    predict_axis(i, 2);
+    choose_crossing(i);
+  }
+
+  // The periodic image of j nearest to i, from their cells (never from a division or remainder):
+  // cells more than one apart along a periodic axis are neighbours through the boundary.
+  Vec3 image_shift(std::int32_t i, std::int32_t j) const {
+    const auto& ci = s_.schedule[static_cast<std::size_t>(i)].cell;
+    const auto& cj = s_.schedule[static_cast<std::size_t>(j)].cell;
+    Vec3 shift;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int gap = cj[axis] - ci[axis];
+      if (gap > 1)
+        shift[axis] = -s_.geometry.box[axis];
+      else if (gap < -1)
+        shift[axis] = s_.geometry.box[axis];
+    }
+    return shift;
+  }
+
+  EngineState& s_;
+  Boundary boundary_;
+  Dissipation dissipation_;
+  Observer& observer_;
+};
+
+}  // namespace knudsen::md

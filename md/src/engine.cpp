@@ -1,0 +1,183 @@
+#include "knudsen/md/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "knudsen/md/event_loop.hpp"
+#include "knudsen/md/wall_law.hpp"
+
+namespace knudsen::md {
+
+namespace {
+
+template <class Boundary, class Dissipation, class Observer>
+class EngineImpl final : public Engine {
+ public:
+  EngineImpl(const Scene& scene, Boundary boundary, Dissipation dissipation) {
+    state_.geometry = make_geometry(scene.box, scene.walls, scene.cell_size, scene.nu_bar);
+    const std::size_t N = scene.N;
+    state_.particles.resize(N);
+    state_.schedule.resize(N);
+    state_.cell_head.assign(state_.geometry.cell_count(), -1);
+    state_.cell_next.assign(N, -1);
+    state_.occupied.assign(state_.geometry.cell_count() / 64 + 1, 0);
+    if constexpr (Dissipation::dissipative) {
+      state_.last_collision.assign(N, -std::numeric_limits<double>::infinity());
+    }
+    state_.random.reseed(scene.seed);
+    features_ = {Boundary::has_walls, Dissipation::dissipative, Observer::active};
+    Observer* observer = nullptr;
+    if constexpr (Observer::active) {
+      measurements_ = std::make_unique<Measurements>(scene, state_.geometry, N);
+      observer = measurements_.get();
+    } else {
+      observer = &none_;
+    }
+    loop_ = std::make_unique<EventLoop<Boundary, Dissipation, Observer>>(
+        state_, std::move(boundary), dissipation, *observer);
+    state_.next_origin_reset = loop_->origin_reset_interval();
+  }
+
+  void run(std::uint64_t pair_target, std::uint64_t max_events) override {
+    loop_->run(pair_target, max_events);
+  }
+  void rebuild_calendar() override { loop_->rebuild_calendar(); }
+  void reset_time_origin() override { loop_->reset_time_origin(); }
+  void predict_all() override { loop_->predict_all(); }
+
+ private:
+  NoObserver none_;
+  std::unique_ptr<EventLoop<Boundary, Dissipation, Observer>> loop_;
+};
+
+template <class Boundary, class Dissipation>
+std::unique_ptr<Engine> with_observer(const Scene& scene, bool observed, Boundary boundary,
+                                      Dissipation dissipation) {
+  if (observed) {
+    return std::make_unique<EngineImpl<Boundary, Dissipation, Measurements>>(
+        scene, std::move(boundary), dissipation);
+  }
+  return std::make_unique<EngineImpl<Boundary, Dissipation, NoObserver>>(scene, std::move(boundary),
+                                                                         dissipation);
+}
+
+template <class Boundary>
+std::unique_ptr<Engine> with_dissipation(const Scene& scene, const EngineFeatures& features,
+                                         Boundary boundary) {
+  if (features.dissipative) {
+    return with_observer(scene, features.observed, std::move(boundary),
+                         InelasticTC{scene.restitution, scene.collapse_time});
+  }
+  return with_observer(scene, features.observed, std::move(boundary), Elastic{});
+}
+
+}  // namespace
+
+EngineFeatures features_for(const Scene& scene) {
+  return {scene.walls, scene.restitution < 1.0, scene.quantities.any() || scene.series_every > 0.0};
+}
+
+std::size_t Engine::memory_bytes() const {
+  return state_.memory_bytes() + (measurements_ ? measurements_->memory_bytes() : 0);
+}
+
+std::unique_ptr<Engine> make_engine_unstarted(const Scene& scene) {
+  const EngineFeatures features = features_for(scene);
+  if (features.walls) {
+    WallBoundary walls{make_wall_law(scene.x_low, scene.temperature_unit),
+                       make_wall_law(scene.x_high, scene.temperature_unit)};
+    return with_dissipation(scene, features, std::move(walls));
+  }
+  return with_dissipation(scene, features, PeriodicBoundary{});
+}
+
+std::unique_ptr<Engine> make_engine(const Scene& scene) {
+  auto engine = make_engine_unstarted(scene);
+  place_particles(engine->state(), scene);
+  engine->predict_all();
+  return engine;
+}
+
+void place_particles(EngineState& state, const Scene& scene) {
+  const Geometry& g = state.geometry;
+  Random& random = state.random;
+  const std::size_t N = scene.N;
+  const std::array<int, 3> n = plan_lattice(scene.box, scene.walls, N, "system");
+  const Vec3 origin{scene.walls ? 0.5 : 0.0, 0.0, 0.0};
+  const Vec3 usable{scene.walls ? scene.box.x - 1.0 : scene.box.x, scene.box.y, scene.box.z};
+  const Vec3 spacing{usable.x / n[0], usable.y / n[1], usable.z / n[2]};
+
+  // N of the lattice's sites, chosen at random, then taken in lattice order (neighbours in space
+  // are neighbours in memory).
+  const std::size_t sites = static_cast<std::size_t>(n[0]) * n[1] * n[2];
+  std::vector<std::size_t> order(sites);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  for (std::size_t k = 0; k < N; ++k) {
+    const std::size_t pick =
+        k + static_cast<std::size_t>(random.uniform() * static_cast<double>(sites - k));
+    std::swap(order[k], order[std::min(pick, sites - 1)]);
+  }
+  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(N));
+
+  // Each centre moves by at most 0.45 (spacing − d) per axis from its site, so no pair can
+  // overlap (and none needs resolving).
+  const double T_low =
+      scene.walls ? scene.wall_temperature(scene.x_low) / scene.temperature_unit : 1.0;
+  const double T_high =
+      scene.walls ? scene.wall_temperature(scene.x_high) / scene.temperature_unit : 1.0;
+  Vec3 momentum;
+  for (std::size_t k = 0; k < N; ++k) {
+    const std::size_t site = order[k];
+    const std::array<std::size_t, 3> index{
+        site % static_cast<std::size_t>(n[0]),
+        (site / static_cast<std::size_t>(n[0])) % static_cast<std::size_t>(n[1]),
+        site / (static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1]))};
+    Particle& p = state.particles[k];
+    for (int a = 0; a < 3; ++a) {
+      const double reach = std::min(0.45 * (spacing[a] - 1.0), 0.5);
+      p.position[a] = origin[a] +
+                      (static_cast<double>(index[static_cast<std::size_t>(a)]) + 0.5) * spacing[a] +
+                      random.uniform(-reach, reach);
+    }
+    // Maxwellian at the linear profile between the walls (paper Section 2)
+    const double T = T_low + (T_high - T_low) * p.position.x / scene.box.x;
+    double a = 0.0, b = 0.0, c = 0.0, unused = 0.0;
+    random.normal_pair(a, b);
+    random.normal_pair(c, unused);
+    p.velocity = std::sqrt(T) * Vec3{a, b, c};
+    momentum += p.velocity;
+    p.time = 0.0;
+    p.collisions = 0;
+  }
+  // No mean flow; in a periodic box also exactly the initial temperature.
+  const Vec3 mean = (1.0 / static_cast<double>(N)) * momentum;
+  double sum_v2 = 0.0;
+  for (Particle& p : state.particles) {
+    p.velocity -= mean;
+    sum_v2 += norm2(p.velocity);
+  }
+  if (!scene.walls) {
+    const double scale = std::sqrt(3.0 * static_cast<double>(N) / sum_v2);
+    for (Particle& p : state.particles) p.velocity *= scale;
+  }
+
+  std::fill(state.cell_head.begin(), state.cell_head.end(), -1);
+  std::fill(state.occupied.begin(), state.occupied.end(), 0);
+  for (std::size_t k = 0; k < N; ++k) {
+    Particle& p = state.particles[k];
+    Schedule& s = state.schedule[k];
+    for (int a = 0; a < 3; ++a) {
+      const int c = std::clamp(static_cast<int>(std::floor(p.position[a] / g.cell_width[a])), 0,
+                               g.cells[a] - 1);
+      s.cell[static_cast<std::size_t>(a)] = static_cast<std::int16_t>(c);
+    }
+    p.cell = g.cell_index(s.cell[0], s.cell[1], s.cell[2]);
+    state.link_to_cell(static_cast<std::int32_t>(k));
+  }
+  state.now = 0.0;
+  state.time_origin = 0.0;
+}
+
+}  // namespace knudsen::md

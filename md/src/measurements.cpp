@@ -1,0 +1,334 @@
+#include "knudsen/md/measurements.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "knudsen/md/sphere_slab.hpp"
+
+namespace knudsen::md {
+
+GlobalTotals operator-(const GlobalTotals& a, const GlobalTotals& b) {
+  GlobalTotals d;
+  d.pair_collisions = a.pair_collisions - b.pair_collisions;
+  d.virial = a.virial - b.virial;
+  d.kinetic_energy_time = a.kinetic_energy_time - b.kinetic_energy_time;
+  d.x_sum_time = a.x_sum_time - b.x_sum_time;
+  d.energy_lost = a.energy_lost - b.energy_lost;
+  for (int side = 0; side < 2; ++side) {
+    d.wall_energy[side] = a.wall_energy[side] - b.wall_energy[side];
+    d.wall_hits[side] = a.wall_hits[side] - b.wall_hits[side];
+  }
+  d.duration = a.duration - b.duration;
+  return d;
+}
+
+Measurements::Measurements(const Scene& scene, const Geometry& geometry, std::size_t particle_count)
+    : quantities_(scene.quantities),
+      strips_(scene.strips),
+      strip_width_(geometry.box.x / scene.strips),
+      inverse_strip_width_(scene.strips / geometry.box.x),
+      box_x_(geometry.box.x),
+      walls_(geometry.walls),
+      N_(particle_count) {
+  current_.reset(strips_);
+  if (quantities_.segments()) {
+    segment_x_.assign(N_, 0.0);
+    segment_t_.assign(N_, 0.0);
+  }
+}
+
+// ---- running global sums
+
+void Measurements::integrate_to(double t) {
+  const double dt = t - last_change_;
+  totals_.duration += dt;
+  totals_.kinetic_energy_time += kinetic_energy_ * dt;
+  totals_.x_sum_time += (x_sum_ + 0.5 * momentum_x_ * dt) * dt;
+  x_sum_ += momentum_x_ * dt;
+  last_change_ = t;
+}
+
+void Measurements::start(const EngineState& state) {
+  kinetic_energy_ = state.kinetic_energy();
+  x_sum_ = 0.0;
+  momentum_x_ = 0.0;
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    x_sum_ += state.position_at(i, state.now).x;
+    momentum_x_ += state.particles[i].velocity.x;
+  }
+  last_change_ = state.now;
+}
+
+void Measurements::shift_time(double t0) {
+  last_change_ -= t0;
+  for (double& t : segment_t_) t -= t0;
+}
+
+// ---- hooks
+
+void Measurements::on_pair_collision(const EngineState& state, const PairCollision& c) {
+  integrate_to(c.time);
+  totals_.pair_collisions += 1.0;
+  kinetic_energy_ -= c.energy_lost;
+  totals_.energy_lost += c.energy_lost;
+  if (quantities_.Z) totals_.virial += c.distance * c.impulse;  // r_ij · Δp_i
+  if (!collecting_) return;
+  if (quantities_.segments()) {
+    end_segment(state, c.i, c.velocity_i_before, c.time);
+    end_segment(state, c.j, c.velocity_j_before, c.time);
+  }
+  if (quantities_.q || quantities_.gamma) {
+    const int strip_i = strip_of(c.position_i.x);
+    const int strip_j = strip_of(state.particles[static_cast<std::size_t>(c.j)].position.x);
+    if (quantities_.q) {  // eq 5 with k from 1 to 2: (ΔE2 − ΔE1) D k_x
+      share(current_.field(StripSums::collisional_flux), strip_i, strip_j,
+            (c.energy_change_j - c.energy_change_i) * c.distance * c.normal.x);
+    }
+    if (quantities_.gamma) {
+      share(current_.field(StripSums::dissipation), strip_i, strip_j, c.energy_lost);
+    }
+  }
+}
+
+void Measurements::on_wall_hit(const EngineState& state, std::int32_t i, int side,
+                               const Vec3& before, double t) {
+  integrate_to(t);
+  const Vec3& after = state.particles[static_cast<std::size_t>(i)].velocity;
+  const double energy = 0.5 * (norm2(after) - norm2(before));
+  kinetic_energy_ += energy;
+  momentum_x_ += after.x - before.x;
+  totals_.wall_energy[static_cast<std::size_t>(side)] += energy;
+  totals_.wall_hits[static_cast<std::size_t>(side)] += 1.0;
+  if (collecting_ && quantities_.segments()) end_segment(state, i, before, t);
+}
+
+void Measurements::end_segment(const EngineState& state, std::int32_t i, const Vec3& velocity,
+                               double t) {
+  const auto k = static_cast<std::size_t>(i);
+  add_segment(current_, segment_x_[k], velocity.x, norm2(velocity), t - segment_t_[k]);
+  segment_x_[k] = state.particles[k].position.x;  // the particle is at time t
+  segment_t_[k] = t;
+}
+
+// ---- strips
+
+int Measurements::strip_of(double x) const {
+  const int s = static_cast<int>(std::floor(x * inverse_strip_width_));
+  if (walls_) return std::clamp(s, 0, strips_ - 1);
+  return ((s % strips_) + strips_) % strips_;
+}
+
+void Measurements::share(double* field, int strip_i, int strip_j, double value) {
+  if (strip_i == strip_j) {
+    field[strip_i] += value;
+  } else {
+    field[strip_i] += 0.5 * value;
+    field[strip_j] += 0.5 * value;
+  }
+}
+
+void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
+                               double duration) const {
+  if (!(duration > 0.0)) return;
+  const double w = strip_width_;
+  const double r = sphere_radius;
+  const double x1 = x0 + vx * duration;
+  const double lo = std::min(x0, x1);
+  const double hi = std::max(x0, x1);
+  const double length = hi - lo;
+  double* centre_time = sums.field(StripSums::centre_time);
+  double* volume_time = sums.field(StripSums::volume_time);
+  double* v2_time = sums.field(StripSums::v2_time);
+  double* kinetic_flux = sums.field(StripSums::kinetic_flux);
+  // Index of strip s (unwrapped: a periodic path may run past x = L_x), or −1 beyond a wall.
+  auto index = [&](long s) -> int {
+    if (walls_) return s < 0 || s >= strips_ ? -1 : static_cast<int>(s);
+    return static_cast<int>(((s % strips_) + strips_) % strips_);
+  };
+  // ∫ cap(h(x(t))) dt over the part of [a, b] where the plane at `face` is within r, h = |x −
+  // face|: a cubic in x on that part, so Simpson's rule is exact.
+  auto cap_integral = [&](double a, double b, double tau, double from, double to, double face) {
+    const double u = std::max(a, from);
+    const double v = std::min(b, to);
+    if (b > a) {
+      if (!(v > u)) return 0.0;
+      const double share = tau * (v - u) / (b - a);
+      return share / 6.0 *
+             (cap_volume(std::abs(u - face)) + 4.0 * cap_volume(std::abs(0.5 * (u + v) - face)) +
+              cap_volume(std::abs(v - face)));
+    }
+    return a >= from && a <= to ? tau * cap_volume(std::abs(a - face)) : 0.0;
+  };
+  auto piece = [&](long s, double a, double b, double tau) {
+    const int k = index(s);
+    if (k < 0) return;  // (only by round-off at a wall)
+    centre_time[k] += tau;
+    if (quantities_.T) v2_time[k] += v2 * tau;
+    if (quantities_.q) kinetic_flux[k] += 0.5 * v2 * vx * tau;  // eq 4
+    if (quantities_.nu) {
+      volume_time[k] += sphere_volume * tau;
+      const double lower = static_cast<double>(s) * w;
+      const double upper = static_cast<double>(s + 1) * w;
+      // the cap below the lower face belongs to strip s − 1, the one above the upper to s + 1
+      const int below = index(s - 1);
+      if (below >= 0) {
+        const double transfer = cap_integral(a, b, tau, lower, lower + r, lower);
+        volume_time[k] -= transfer;
+        volume_time[below] += transfer;
+      }
+      const int above = index(s + 1);
+      if (above >= 0) {
+        const double transfer = cap_integral(a, b, tau, upper - r, upper, upper);
+        volume_time[k] -= transfer;
+        volume_time[above] += transfer;
+      }
+    }
+  };
+  long s = static_cast<long>(std::floor(lo * inverse_strip_width_));
+  double a = lo;
+  while (true) {
+    const double face = static_cast<double>(s + 1) * w;
+    const double b = std::min(hi, face);
+    if (length == 0.0) {
+      piece(s, a, a, duration);
+      break;
+    }
+    if (b > a) piece(s, a, b, duration * (b - a) / length);
+    if (b >= hi) break;
+    a = std::max(a, b);
+    ++s;
+  }
+}
+
+// ---- milestones
+
+void Measurements::begin_collection(const EngineState& state) {
+  integrate_to(state.now);
+  if (quantities_.segments()) {
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      segment_x_[i] = state.position_at(i, state.now).x;
+      segment_t_[i] = state.now;
+    }
+  }
+  current_.reset(strips_);
+  totals_at_block_start_ = totals_;
+  block_start_ = state.time();
+  collecting_ = true;
+}
+
+void Measurements::close_block(const EngineState& state) {
+  const double t = state.now;
+  integrate_to(t);
+  if (quantities_.segments()) {
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      const Particle& p = state.particles[i];
+      add_segment(current_, segment_x_[i], p.velocity.x, norm2(p.velocity), t - segment_t_[i]);
+      segment_x_[i] = state.position_at(i, t).x;
+      segment_t_[i] = t;
+    }
+  }
+  Block block;
+  block.start = block_start_;
+  block.end = state.time();
+  block.global = totals_ - totals_at_block_start_;
+  block.strips = current_;
+  blocks_.push_back(std::move(block));
+  current_.reset(strips_);
+  totals_at_block_start_ = totals_;
+  block_start_ = state.time();
+}
+
+void Measurements::end_collection() {
+  collecting_ = false;
+}
+
+void Measurements::sample_series(const EngineState& state) {
+  const double t = state.now;
+  integrate_to(t);
+  // Resynchronise the running sums with exact ones, so that round-off cannot accumulate.
+  kinetic_energy_ = state.kinetic_energy();
+  momentum_x_ = 0.0;
+  double x_sum = 0.0;
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    momentum_x_ += state.particles[i].velocity.x;
+    x_sum += state.position_at(i, t).x;
+  }
+  if (walls_) x_sum_ = x_sum;  // (periodic in x: keep the unwrapped sum)
+  const GlobalTotals interval = totals_ - totals_at_sample_;
+  SeriesRow row;
+  const double N = static_cast<double>(N_);
+  row.collisions_per_particle = 2.0 * static_cast<double>(state.counters.pair_collisions) / N;
+  row.time = state.time();
+  row.T = 2.0 * kinetic_energy_ / (3.0 * N);
+  row.Z = quantities_.Z && interval.kinetic_energy_time > 0.0
+              ? 1.0 + interval.virial / (2.0 * interval.kinetic_energy_time)
+              : std::numeric_limits<double>::quiet_NaN();
+  row.x_cm = x_sum_ / N;
+  row.energy_lost = totals_.energy_lost / N;
+  series_.push_back(row);
+  totals_at_sample_ = totals_;
+}
+
+std::size_t Measurements::memory_bytes() const {
+  std::size_t bytes = (segment_x_.capacity() + segment_t_.capacity()) * sizeof(double) +
+                      current_.data.capacity() * sizeof(double) +
+                      series_.capacity() * sizeof(SeriesRow) + blocks_.capacity() * sizeof(Block);
+  for (const Block& block : blocks_) bytes += block.strips.data.capacity() * sizeof(double);
+  return bytes;
+}
+
+// ---- checkpoints
+
+void Measurements::save(BinaryWriter& out) const {
+  out.put(totals_);
+  out.put(kinetic_energy_);
+  out.put(x_sum_);
+  out.put(momentum_x_);
+  out.put(last_change_);
+  out.put(collecting_);
+  out.put(segment_x_);
+  out.put(segment_t_);
+  out.put(current_.data);
+  out.put(block_start_);
+  out.put(totals_at_block_start_);
+  out.put<std::uint64_t>(blocks_.size());
+  for (const Block& block : blocks_) {
+    out.put(block.start);
+    out.put(block.end);
+    out.put(block.global);
+    out.put(block.strips.data);
+  }
+  out.put(series_);
+  out.put(totals_at_sample_);
+}
+
+void Measurements::load(BinaryReader& in) {
+  in.get(totals_);
+  in.get(kinetic_energy_);
+  in.get(x_sum_);
+  in.get(momentum_x_);
+  in.get(last_change_);
+  in.get(collecting_);
+  in.get(segment_x_);
+  in.get(segment_t_);
+  in.get(current_.data);
+  in.get(block_start_);
+  in.get(totals_at_block_start_);
+  const auto count = in.get<std::uint64_t>();
+  blocks_.assign(count, Block{});
+  for (Block& block : blocks_) {
+    in.get(block.start);
+    in.get(block.end);
+    in.get(block.global);
+    block.strips.strips = strips_;
+    in.get(block.strips.data);
+  }
+  in.get(series_);
+  in.get(totals_at_sample_);
+  if (current_.data.size() != static_cast<std::size_t>(StripSums::field_count * strips_)) {
+    throw InputError("checkpoint '" + in.source() + "' does not match the scene's strips");
+  }
+}
+
+}  // namespace knudsen::md

@@ -1,0 +1,327 @@
+#include "knudsen/md/results.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+namespace knudsen::md {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+GlobalTotals operator+(GlobalTotals a, const GlobalTotals& b) {
+  a.pair_collisions += b.pair_collisions;
+  a.virial += b.virial;
+  a.kinetic_energy_time += b.kinetic_energy_time;
+  a.x_sum_time += b.x_sum_time;
+  a.energy_lost += b.energy_lost;
+  for (int side = 0; side < 2; ++side) {
+    a.wall_energy[side] += b.wall_energy[side];
+    a.wall_hits[side] += b.wall_hits[side];
+  }
+  a.duration += b.duration;
+  return a;
+}
+
+// Sums over all blocks, and over all blocks but one (the jackknife's leave-one-out samples).
+struct BlockSums {
+  std::vector<const Block*> blocks;
+  GlobalTotals global_total;
+  StripSums strip_total;
+
+  explicit BlockSums(const std::vector<Block>& all, int strips) {
+    strip_total.reset(strips);
+    for (const Block& block : all) {
+      blocks.push_back(&block);
+      global_total = global_total + block.global;
+      for (std::size_t k = 0; k < strip_total.data.size(); ++k)
+        strip_total.data[k] += block.strips.data[k];
+    }
+  }
+  std::size_t count() const { return blocks.size(); }
+  GlobalTotals global(long without) const {
+    return without < 0 ? global_total
+                       : global_total - blocks[static_cast<std::size_t>(without)]->global;
+  }
+  double strip(long without, int field, int s) const {
+    const double total = strip_total.field(field)[s];
+    return without < 0 ? total
+                       : total - blocks[static_cast<std::size_t>(without)]->strips.field(field)[s];
+  }
+};
+
+// Relative linear trend of per-block values over the collection: slope × duration / mean.
+double relative_drift(const std::vector<double>& time, const std::vector<double>& value) {
+  const std::size_t n = value.size();
+  if (n < 3) return 0.0;
+  double mt = 0.0, mv = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    mt += time[k];
+    mv += value[k];
+  }
+  mt /= static_cast<double>(n);
+  mv /= static_cast<double>(n);
+  double stt = 0.0, stv = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    stt += (time[k] - mt) * (time[k] - mt);
+    stv += (time[k] - mt) * (value[k] - mv);
+  }
+  if (stt <= 0.0 || mv == 0.0) return 0.0;
+  const double span = time.back() - time.front();
+  return stv / stt * span / std::abs(mv);
+}
+
+// dy/dx on a uniform grid of spacing h: centred inside, second-order one-sided at the ends.
+std::vector<double> uniform_derivative(const std::vector<double>& y, double h) {
+  const std::size_t n = y.size();
+  std::vector<double> d(n, nan);
+  if (n < 3) return d;
+  for (std::size_t k = 1; k + 1 < n; ++k) d[k] = (y[k + 1] - y[k - 1]) / (2.0 * h);
+  d[0] = (-3.0 * y[0] + 4.0 * y[1] - y[2]) / (2.0 * h);
+  d[n - 1] = (3.0 * y[n - 1] - 4.0 * y[n - 2] + y[n - 3]) / (2.0 * h);
+  return d;
+}
+
+}  // namespace
+
+const ProfileColumn* StripProfiles::find(const std::string& name) const {
+  for (const auto& column : columns) {
+    if (column.name == name) return &column;
+  }
+  return nullptr;
+}
+
+std::vector<std::size_t> StripProfiles::reported() const {
+  std::vector<std::size_t> rows;
+  for (std::size_t s = 0; s < x.size(); ++s) {
+    if (!wall_adjacent[s]) rows.push_back(s);
+  }
+  return rows;
+}
+
+RunResults compute_results(const Scene& scene, const Measurements* measurements,
+                           const RunFacts& facts) {
+  RunResults out;
+  const double N = static_cast<double>(scene.N);
+  const double Lx = scene.box.x;  // L_x in d: the unit of length of every output
+  const double volume = scene.box.x * scene.box.y * scene.box.z;
+  const double area = scene.box.y * scene.box.z;
+  out.N = scene.N;
+  out.collisions = facts.collisions;
+  out.collisions_per_particle = 2.0 * static_cast<double>(facts.collisions) / N;
+  out.collect_collisions = facts.collect_collisions;
+  out.wall_seconds = facts.wall_seconds;
+  out.collisions_per_second =
+      facts.wall_seconds > 0.0 ? static_cast<double>(facts.collisions) / facts.wall_seconds : nan;
+  out.events = facts.events;
+  out.crossings = facts.crossings;
+  out.wall_hits = facts.wall_hits;
+  out.stale = facts.stale;
+  out.memory_bytes = facts.memory_bytes;
+  out.energy_drift_rel = facts.energy_drift_rel;
+  out.tc_elastic_fraction = facts.collisions > 0 ? static_cast<double>(facts.elastic_by_tc) /
+                                                       static_cast<double>(facts.collisions)
+                                                 : 0.0;
+  if (out.tc_elastic_fraction > 1e-3) {
+    out.warnings.push_back(
+        fmt::format("the TC model made {:.3g}% of the collisions elastic (engine.collapse_time = "
+                    "{}): the gas is "
+                    "collapsing into clusters, or t_c is too long for it",
+                    100.0 * out.tc_elastic_fraction, scene.collapse_time));
+  }
+  if (out.energy_drift_rel && *out.energy_drift_rel > 1e-9) {
+    out.warnings.push_back(fmt::format(
+        "total energy drifted by {:.3g} (relative) in an elastic box", *out.energy_drift_rel));
+  }
+  if (!measurements) return out;
+
+  // ---- time series, in paper units
+  for (SeriesRow row : measurements->series()) {
+    row.time /= Lx;
+    row.x_cm /= Lx;
+    out.series.push_back(row);
+  }
+
+  const Quantities& q = measurements->quantities();
+  const int S = measurements->strip_count();
+  const BlockSums sums(measurements->blocks(), S);
+  const std::size_t B = sums.count();
+  out.blocks = B;
+  if (B == 0) return out;
+  out.collect_time = sums.global_total.duration / Lx;
+  if (B < 16) {
+    out.warnings.push_back(
+        fmt::format("only {} blocks: standard errors are rough (measure.blocks, "
+                    "or a longer run.collect)",
+                    B));
+  }
+
+  // ---- global quantities
+  auto global = [&](auto&& f) {
+    return jackknife(B, [&](long without) { return f(sums.global(without)); });
+  };
+  out.T_mean = global(
+      [&](const GlobalTotals& g) { return 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration); });
+  if (scene.walls) {
+    out.x_cm = global([&](const GlobalTotals& g) { return g.x_sum_time / (N * g.duration) / Lx; });
+    out.heat_flux_wall_low = global([&](const GlobalTotals& g) {
+      return g.wall_energy[0] / (area * g.duration) * Lx * Lx * Lx;
+    });
+    out.heat_flux_wall_high = global([&](const GlobalTotals& g) {
+      return -g.wall_energy[1] / (area * g.duration) * Lx * Lx * Lx;
+    });
+  }
+  if (scene.restitution < 1.0) {
+    out.dissipation_rate = global([&](const GlobalTotals& g) {
+      return g.energy_lost / (volume * g.duration) * Lx * Lx * Lx * Lx;
+    });
+  }
+  if (q.Z) {
+    // Z = P/(nT) = 1 + Σ D|J| / (2 ∫K dt); P = (2∫K dt/3 + Σ D|J|/3) / (V Δt); ω = 2 N_coll/(N Δt)
+    out.Z = global(
+        [&](const GlobalTotals& g) { return 1.0 + g.virial / (2.0 * g.kinetic_energy_time); });
+    out.pressure = global([&](const GlobalTotals& g) {
+      return (2.0 * g.kinetic_energy_time + g.virial) / (3.0 * volume * g.duration) * Lx * Lx * Lx;
+    });
+    out.collision_rate = global(
+        [&](const GlobalTotals& g) { return 2.0 * g.pair_collisions / (N * g.duration) * Lx; });
+    // The exact identity of elastic hard spheres in equilibrium, ω = 6 (Z − 1) √T / (d √π), as a
+    // residual with its own error (ω and Z are correlated; the jackknife accounts for it).
+    out.collision_rate_identity_residual = global([&](const GlobalTotals& g) {
+      const double omega = 2.0 * g.pair_collisions / (N * g.duration);
+      const double Z = 1.0 + g.virial / (2.0 * g.kinetic_energy_time);
+      const double T = 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration);
+      return (omega - 6.0 * (Z - 1.0) * std::sqrt(T) / std::sqrt(std::numbers::pi)) * Lx;
+    });
+  }
+
+  // ---- steady state: linear trends of T and x_cm over the collection
+  {
+    std::vector<double> mid, T, x;
+    for (const Block* block : sums.blocks) {
+      mid.push_back(0.5 * (block->start + block->end));
+      T.push_back(2.0 * block->global.kinetic_energy_time / (3.0 * N * block->global.duration));
+      x.push_back(block->global.x_sum_time / (N * block->global.duration));
+    }
+    out.T_drift_rel = relative_drift(mid, T);
+    if (std::abs(*out.T_drift_rel) > 0.05) {
+      out.warnings.push_back(
+          fmt::format("not steady: the mean temperature drifted by {:+.1f}% during data collection "
+                      "(more than 5%)",
+                      100.0 * *out.T_drift_rel));
+    }
+    if (scene.walls) {
+      out.x_cm_drift_rel = relative_drift(mid, x);
+      if (std::abs(*out.x_cm_drift_rel) > 0.05) {
+        out.warnings.push_back(fmt::format(
+            "not steady: the centre of mass drifted by {:+.1f}% in x during data collection (more "
+            "than 5%)",
+            100.0 * *out.x_cm_drift_rel));
+      }
+    }
+  }
+
+  // ---- strips
+  StripProfiles& strips = out.strips;
+  const double w = measurements->strip_width();
+  const double strip_volume = area * w;
+  for (int s = 0; s < S; ++s) {
+    strips.x_low.push_back(s * w / Lx);
+    strips.x_high.push_back((s + 1) * w / Lx);
+    strips.x.push_back((s + 0.5) * w / Lx);
+    strips.wall_adjacent.push_back(scene.walls && (s == 0 || s == S - 1) ? 1 : 0);
+  }
+  if (!q.strips()) return out;
+  auto duration = [&](long without) { return sums.global(without).duration; };
+  auto column = [&](const std::string& name, auto&& f) {
+    ProfileColumn c;
+    c.name = name;
+    for (int s = 0; s < S; ++s) {
+      const Estimate e = jackknife(B, [&](long without) { return f(without, s); });
+      c.value.push_back(e.value);
+      c.error.push_back(e.error);
+    }
+    strips.columns.push_back(std::move(c));
+  };
+  const double L3 = Lx * Lx * Lx;
+  auto kinetic = [&](long b, int s) {  // eq 4
+    return sums.strip(b, StripSums::kinetic_flux, s) / (strip_volume * duration(b)) * L3;
+  };
+  auto collisional = [&](long b, int s) {  // eqs 5–6, sign corrected
+    return sums.strip(b, StripSums::collisional_flux, s) / (2.0 * strip_volume * duration(b)) * L3;
+  };
+  auto dissipation = [&](long b, int s) {
+    return sums.strip(b, StripSums::dissipation, s) / (strip_volume * duration(b)) * L3 * Lx;
+  };
+  if (q.nu) {
+    column("nu", [&](long b, int s) {
+      return sums.strip(b, StripSums::volume_time, s) / (strip_volume * duration(b));
+    });
+  }
+  if (q.segments()) {
+    column("n", [&](long b, int s) {
+      return sums.strip(b, StripSums::centre_time, s) / (strip_volume * duration(b)) * L3;
+    });
+  }
+  if (q.T) {
+    column("T", [&](long b, int s) {
+      return sums.strip(b, StripSums::v2_time, s) /
+             (3.0 * sums.strip(b, StripSums::centre_time, s));
+    });
+  }
+  if (q.q) {
+    column("q", [&](long b, int s) { return kinetic(b, s) + collisional(b, s); });
+    column("q_kin", kinetic);
+    column("q_coll", collisional);
+  }
+  if (q.gamma) column("gamma", dissipation);
+
+  // ---- energy balance dq/dx = −γ (eq 18) over the reported strips
+  if (q.q && q.gamma) {
+    const std::vector<std::size_t> rows = strips.reported();
+    const double h = w / Lx;
+    auto residuals = [&](long b) {
+      std::vector<double> flux;
+      for (std::size_t s : rows)
+        flux.push_back(kinetic(b, static_cast<int>(s)) + collisional(b, static_cast<int>(s)));
+      std::vector<double> r = uniform_derivative(flux, h);
+      for (std::size_t k = 0; k < rows.size(); ++k)
+        r[k] += dissipation(b, static_cast<int>(rows[k]));
+      return r;
+    };
+    const std::vector<double> full = residuals(-1);
+    std::vector<std::vector<double>> partial;
+    for (std::size_t b = 0; b < B; ++b) partial.push_back(residuals(static_cast<long>(b)));
+    ProfileColumn c;
+    c.name = "energy_balance_residual";
+    c.value.assign(static_cast<std::size_t>(S), nan);
+    c.error.assign(static_cast<std::size_t>(S), nan);
+    double largest = 0.0, largest_se = 0.0, sum_se2 = 0.0;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      double mean = 0.0;
+      for (const auto& p : partial) mean += p[k];
+      mean /= static_cast<double>(B);
+      double var = 0.0;
+      for (const auto& p : partial) var += (p[k] - mean) * (p[k] - mean);
+      const double se =
+          B > 1 ? std::sqrt(static_cast<double>(B - 1) / static_cast<double>(B) * var) : nan;
+      c.value[rows[k]] = full[k];
+      c.error[rows[k]] = se;
+      largest = std::max(largest, std::abs(full[k]));
+      largest_se = std::max(largest_se, std::abs(full[k]) / se);
+      sum_se2 += (full[k] / se) * (full[k] / se);
+    }
+    strips.columns.push_back(std::move(c));
+    if (!rows.empty()) {
+      out.energy_balance_residual_max = largest;
+      out.energy_balance_residual_max_se = largest_se;
+      out.energy_balance_residual_rms_se = std::sqrt(sum_se2 / static_cast<double>(rows.size()));
+    }
+  }
+  return out;
+}
+
+}  // namespace knudsen::md

@@ -1,0 +1,411 @@
+#include "knudsen/md/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "knudsen/common/error.hpp"
+#include "knudsen/md/wall_law.hpp"
+
+namespace knudsen::md {
+
+namespace {
+
+constexpr double sphere_volume = std::numbers::pi / 6.0;  // d = 1
+
+// "scene.toml:12: system.e" — where a key's value was written.
+std::string where(const std::string& source, const toml::node& node, const std::string& key) {
+  const auto line = node.source().begin.line;
+  if (line == 0) return fmt::format("{}: {}", source, key);
+  return fmt::format("{}:{}: {}", source, line, key);
+}
+
+// Rejects keys of `table` not in `allowed`, with a "did you mean" hint.
+void check_keys(const toml::table& table, const std::string& prefix, const std::string& source,
+                const std::vector<std::string>& allowed) {
+  for (auto&& [key, node] : table) {
+    const std::string name(key.str());
+    if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
+    std::string hint;
+    std::size_t best = 3;
+    for (const auto& candidate : allowed) {
+      const std::size_t distance = edit_distance(name, candidate);
+      if (distance < best) {
+        best = distance;
+        hint = fmt::format(" (did you mean '{}'?)", candidate);
+      }
+    }
+    std::string valid;
+    for (const auto& candidate : allowed) valid += (valid.empty() ? "" : ", ") + candidate;
+    throw InputError(fmt::format("{}: unknown key; valid keys in [{}]: {}{}",
+                                 where(source, node, prefix + name),
+                                 prefix.substr(0, prefix.size() - 1), valid, hint));
+  }
+}
+
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+  const toml::table* table(const std::string& name) const {
+    const toml::node* node = root_.get(name);
+    if (!node) return nullptr;
+    if (!node->is_table()) {
+      throw InputError(fmt::format("{}: must be a table", where(source_, *node, name)));
+    }
+    return node->as_table();
+  }
+
+  std::optional<double> number(const toml::table* table, const std::string& prefix,
+                               const std::string& key) const {
+    if (!table) return std::nullopt;
+    const toml::node* node = table->get(key);
+    if (!node) return std::nullopt;
+    if (!node->is_number()) {
+      throw InputError(fmt::format("{}: must be a number", where(source_, *node, prefix + key)));
+    }
+    const double value = node->value<double>().value();
+    if (!std::isfinite(value)) {
+      throw InputError(
+          fmt::format("{}: must be finite, got {}", where(source_, *node, prefix + key), value));
+    }
+    return value;
+  }
+
+  std::optional<std::int64_t> integer(const toml::table* table, const std::string& prefix,
+                                      const std::string& key) const {
+    if (!table) return std::nullopt;
+    const toml::node* node = table->get(key);
+    if (!node) return std::nullopt;
+    if (!node->is_integer()) {
+      throw InputError(fmt::format("{}: must be an integer", where(source_, *node, prefix + key)));
+    }
+    return node->value<std::int64_t>().value();
+  }
+
+  std::string at(const toml::table* table, const std::string& prefix,
+                 const std::string& key) const {
+    const toml::node* node = table ? table->get(key) : nullptr;
+    return node ? where(source_, *node, prefix + key)
+                : fmt::format("{}: {}", source_, prefix + key);
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  const toml::table& root_;
+  std::string source_;
+};
+
+WallSpec read_wall(const Reader& reader, const toml::table& walls, const std::string& side) {
+  const std::string key = "walls." + side;
+  const toml::node* node = walls.get(side);
+  WallSpec spec;
+  spec.where = fmt::format("{}: {}", reader.source(), key);
+  if (!node) {
+    throw InputError(
+        fmt::format("{}: missing (give both x_low and x_high, or leave out [walls] "
+                    "for a periodic box)",
+                    spec.where));
+  }
+  if (!node->is_table()) {
+    throw InputError(fmt::format("{}: must be a table such as {{ type = \"thermal\", T = 1.0 }}",
+                                 where(reader.source(), *node, key)));
+  }
+  spec.where = where(reader.source(), *node, key);
+  const toml::table& table = *node->as_table();
+  const toml::node* type = table.get("type");
+  if (!type || !type->is_string()) {
+    throw InputError(fmt::format("{}.type: missing or not a string; valid types: periodic, {}",
+                                 spec.where, fmt::join(wall_law_registry().names(), ", ")));
+  }
+  spec.type = type->value<std::string>().value();
+  for (auto&& [name, value] : table) {
+    if (name.str() == "type") continue;
+    if (!value.is_number()) {
+      throw InputError(
+          fmt::format("{}: must be a number",
+                      where(reader.source(), value, key + "." + std::string(name.str()))));
+    }
+    spec.parameters[std::string(name.str())] = value.value<double>().value();
+  }
+  return spec;
+}
+
+}  // namespace
+
+double Scene::wall_temperature(const WallSpec& wall) const {
+  const auto found = wall.parameters.find("T");
+  return found == wall.parameters.end() ? initial_temperature : found->second;
+}
+
+std::array<int, 3> plan_lattice(const Vec3& box, bool walls, std::size_t N,
+                                const std::string& key) {
+  // Usable length per axis: with walls the centres stay d/2 from each wall. Sites sit at the
+  // centres of n equal cells, so the spacing is usable/n and must exceed d.
+  std::array<double, 3> usable{walls ? box.x - 1.0 : box.x, box.y, box.z};
+  std::array<int, 3> most{};
+  double capacity = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    most[a] = std::max(0, static_cast<int>(std::ceil(usable[a])) - 1);
+    if (walls && a == 0 && usable[a] > 0.0) most[a] = std::max(most[a], 1);
+    capacity *= most[a];
+  }
+  if (capacity < static_cast<double>(N)) {
+    const double volume = box.x * box.y * box.z;
+    throw InputError(fmt::format(
+        "{}: {} particles do not fit: a cubic lattice with spacing above d holds at most {} in "
+        "this box (nu_bar up to {:.4f})",
+        key, N, static_cast<long long>(capacity), capacity * sphere_volume / volume));
+  }
+  const double spacing = std::cbrt(usable[0] * usable[1] * usable[2] / static_cast<double>(N));
+  std::array<int, 3> n{};
+  for (int a = 0; a < 3; ++a) {
+    n[a] = std::clamp(static_cast<int>(std::floor(usable[a] / spacing)), 1, most[a]);
+  }
+  while (static_cast<double>(n[0]) * n[1] * n[2] < static_cast<double>(N)) {
+    int widest = -1;  // the axis with the widest spacing that can still take another site
+    for (int a = 0; a < 3; ++a) {
+      if (n[a] < most[a] && (widest < 0 || usable[a] / n[a] > usable[widest] / n[widest]))
+        widest = a;
+    }
+    ++n[widest];
+  }
+  return n;
+}
+
+Scene parse_scene(const std::string& text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& error) {
+    throw InputError(fmt::format("{}:{}: {}", source, error.source().begin.line,
+                                 std::string(error.description())));
+  }
+  Scene scene;
+  scene.source = source;
+  scene.text = text;
+  const Reader reader(root, source);
+  check_keys(root, "", source, {"system", "walls", "run", "measure", "engine"});
+
+  // ---- [system]
+  const toml::table* system = reader.table("system");
+  if (!system) throw InputError(fmt::format("{}: missing table [system]", source));
+  check_keys(*system, "system.", source, {"L_over_d", "nu_bar", "N", "e", "seed", "T"});
+  {
+    const toml::node* node = system->get("L_over_d");
+    if (!node)
+      throw InputError(fmt::format("{}: system.L_over_d: missing ([Lx, Ly, Lz] in d)", source));
+    const toml::array* lengths = node->as_array();
+    if (!lengths || lengths->size() != 3) {
+      throw InputError(fmt::format("{}: must be an array of three lengths [Lx, Ly, Lz] in d",
+                                   where(source, *node, "system.L_over_d")));
+    }
+    for (int a = 0; a < 3; ++a) {
+      const toml::node& length = *lengths->get(static_cast<std::size_t>(a));
+      const std::string key = fmt::format("system.L_over_d[{}]", a);
+      if (!length.is_number())
+        throw InputError(fmt::format("{}: must be a number", where(source, *node, key)));
+      const double value = length.value<double>().value();
+      if (!(value >= 2.0) || !std::isfinite(value)) {
+        throw InputError(fmt::format("{}: the box must be at least 2 d long, got {}",
+                                     where(source, *node, key), value));
+      }
+      scene.box[a] = value;
+    }
+  }
+  const auto nu_bar = reader.number(system, "system.", "nu_bar");
+  const auto N = reader.integer(system, "system.", "N");
+  const double volume = scene.box.x * scene.box.y * scene.box.z;
+  if (nu_bar && N) {
+    throw InputError(
+        fmt::format("{}: give nu_bar or N, not both", reader.at(system, "system.", "N")));
+  }
+  if (nu_bar) {
+    if (!(*nu_bar > 0.0 && *nu_bar < 1.0)) {
+      throw InputError(fmt::format("{}: must be in (0, 1), got {}",
+                                   reader.at(system, "system.", "nu_bar"), *nu_bar));
+    }
+    scene.N = static_cast<std::size_t>(std::llround(*nu_bar * volume / sphere_volume));
+  } else if (N) {
+    if (*N < 2)
+      throw InputError(
+          fmt::format("{}: at least 2 particles, got {}", reader.at(system, "system.", "N"), *N));
+    scene.N = static_cast<std::size_t>(*N);
+  } else {
+    throw InputError(fmt::format("{}: system: give nu_bar (mean solids fraction) or N", source));
+  }
+  if (scene.N < 2) {
+    throw InputError(fmt::format("{}: nu_bar = {} gives {} particles in this box; at least 2",
+                                 reader.at(system, "system.", "nu_bar"), *nu_bar, scene.N));
+  }
+  scene.nu_bar = static_cast<double>(scene.N) * sphere_volume / volume;
+  scene.restitution = reader.number(system, "system.", "e").value_or(1.0);
+  if (!(scene.restitution > 0.0 && scene.restitution <= 1.0)) {
+    throw InputError(fmt::format("{}: e (coefficient of restitution) must be in (0, 1], got {}",
+                                 reader.at(system, "system.", "e"), scene.restitution));
+  }
+  const auto seed = reader.integer(system, "system.", "seed").value_or(1);
+  if (seed < 0)
+    throw InputError(
+        fmt::format("{}: must be a non-negative integer", reader.at(system, "system.", "seed")));
+  scene.seed = static_cast<std::uint64_t>(seed);
+  scene.initial_temperature = reader.number(system, "system.", "T").value_or(1.0);
+  if (!(scene.initial_temperature > 0.0)) {
+    throw InputError(fmt::format("{}: temperature must be positive, got {}",
+                                 reader.at(system, "system.", "T"), scene.initial_temperature));
+  }
+
+  // ---- [walls]
+  if (const toml::table* walls = reader.table("walls")) {
+    check_keys(*walls, "walls.", source, {"x_low", "x_high"});
+    scene.x_low = read_wall(reader, *walls, "x_low");
+    scene.x_high = read_wall(reader, *walls, "x_high");
+    const bool low_periodic = scene.x_low.type == "periodic";
+    const bool high_periodic = scene.x_high.type == "periodic";
+    if (low_periodic != high_periodic) {
+      throw InputError(
+          fmt::format("{}.type: periodic on one side only; make both periodic or "
+                      "neither",
+                      low_periodic ? scene.x_low.where : scene.x_high.where));
+    }
+    scene.walls = !low_periodic;
+    if (scene.walls) {
+      for (const WallSpec* wall : {&scene.x_low, &scene.x_high}) {
+        // Constructing the law checks its type and its parameters (names and ranges).
+        (void)make_wall_law(*wall, 1.0);
+      }
+    }
+  }
+  scene.temperature_unit =
+      scene.walls ? scene.wall_temperature(scene.x_low) : scene.initial_temperature;
+  if (!(scene.temperature_unit > 0.0)) scene.temperature_unit = 1.0;
+
+  // ---- [run]
+  const toml::table* run = reader.table("run");
+  if (!run) throw InputError(fmt::format("{}: missing table [run] (equilibrate, collect)", source));
+  check_keys(*run, "run.", source, {"equilibrate", "collect"});
+  scene.equilibrate = reader.number(run, "run.", "equilibrate").value_or(0.0);
+  if (!(scene.equilibrate >= 0.0)) {
+    throw InputError(fmt::format("{}: collisions per particle must be >= 0, got {}",
+                                 reader.at(run, "run.", "equilibrate"), scene.equilibrate));
+  }
+  const auto collect = reader.number(run, "run.", "collect");
+  if (!collect)
+    throw InputError(fmt::format("{}: run.collect: missing (collisions per particle)", source));
+  scene.collect = *collect;
+  if (!(scene.collect > 0.0)) {
+    throw InputError(fmt::format("{}: collisions per particle must be positive, got {}",
+                                 reader.at(run, "run.", "collect"), scene.collect));
+  }
+
+  // ---- [measure]
+  const toml::table* measure = reader.table("measure");
+  if (measure)
+    check_keys(*measure, "measure.", source, {"strips", "quantities", "series_every", "blocks"});
+  const int most_strips = static_cast<int>(std::floor(scene.box.x + 1e-9));
+  scene.strips = static_cast<int>(
+      reader.integer(measure, "measure.", "strips").value_or(std::min(30, most_strips)));
+  if (scene.strips < 1 || scene.strips > most_strips) {
+    throw InputError(fmt::format(
+        "{}: {} strips; between 1 and {} (a strip must be at least d wide, so that a sphere "
+        "overlaps at most three strips)",
+        reader.at(measure, "measure.", "strips"), scene.strips, most_strips));
+  }
+  if (scene.walls && scene.strips < 3) {
+    throw InputError(
+        fmt::format("{}: at least 3 strips between walls (the two wall-adjacent "
+                    "strips are not reported)",
+                    reader.at(measure, "measure.", "strips")));
+  }
+  const toml::node* quantities = measure ? measure->get("quantities") : nullptr;
+  if (!quantities) {
+    scene.quantities = {true, true, true, true, true};
+  } else {
+    const toml::array* list = quantities->as_array();
+    if (!list)
+      throw InputError(fmt::format("{}: must be an array of names",
+                                   where(source, *quantities, "measure.quantities")));
+    const std::vector<std::string> valid{"nu", "T", "q", "gamma", "Z"};
+    for (const toml::node& item : *list) {
+      const auto name = item.value<std::string>();
+      if (!name)
+        throw InputError(fmt::format("{}: must be an array of names",
+                                     where(source, item, "measure.quantities")));
+      if (*name == "nu")
+        scene.quantities.nu = true;
+      else if (*name == "T")
+        scene.quantities.T = true;
+      else if (*name == "q")
+        scene.quantities.q = true;
+      else if (*name == "gamma")
+        scene.quantities.gamma = true;
+      else if (*name == "Z")
+        scene.quantities.Z = true;
+      else {
+        try {
+          throw_unknown_name("quantity", *name, valid);
+        } catch (const InputError& error) {
+          throw InputError(
+              fmt::format("{}: {}", where(source, item, "measure.quantities"), error.what()));
+        }
+      }
+    }
+  }
+  scene.series_every = reader.number(measure, "measure.", "series_every").value_or(0.0);
+  if (!(scene.series_every >= 0.0)) {
+    throw InputError(fmt::format("{}: must be >= 0 (0 = no time series), got {}",
+                                 reader.at(measure, "measure.", "series_every"),
+                                 scene.series_every));
+  }
+  scene.blocks = static_cast<int>(reader.integer(measure, "measure.", "blocks").value_or(64));
+  if (scene.blocks < 2 || scene.blocks > 100000) {
+    throw InputError(fmt::format("{}: between 2 and 100000 blocks, got {}",
+                                 reader.at(measure, "measure.", "blocks"), scene.blocks));
+  }
+
+  // ---- [engine]
+  const toml::table* engine = reader.table("engine");
+  if (engine) check_keys(*engine, "engine.", source, {"cell_size", "collapse_time"});
+  scene.cell_size = reader.number(engine, "engine.", "cell_size").value_or(0.0);
+  if (scene.cell_size != 0.0 && !(scene.cell_size > 1.0)) {
+    throw InputError(fmt::format("{}: cells must be wider than d, got {}",
+                                 reader.at(engine, "engine.", "cell_size"), scene.cell_size));
+  }
+  scene.collapse_time = reader.number(engine, "engine.", "collapse_time").value_or(1e-6);
+  if (!(scene.collapse_time >= 0.0)) {
+    throw InputError(fmt::format("{}: must be >= 0, got {}",
+                                 reader.at(engine, "engine.", "collapse_time"),
+                                 scene.collapse_time));
+  }
+  for (int a = 0; a < 3; ++a) {
+    const bool periodic = a > 0 || !scene.walls;
+    if (periodic && scene.box[a] < 3.0) {
+      throw InputError(fmt::format(
+          "{}: system.L_over_d[{}]: a periodic side must be at least 3 d long (the cell list needs "
+          "three cells of width d), got {}",
+          source, a, scene.box[a]));
+    }
+  }
+  (void)plan_lattice(
+      scene.box, scene.walls, scene.N,
+      nu_bar ? reader.at(system, "system.", "nu_bar") : reader.at(system, "system.", "N"));
+  return scene;
+}
+
+Scene read_scene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot open scene '{}'", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path);
+}
+
+}  // namespace knudsen::md

@@ -1,0 +1,77 @@
+#include "knudsen/md/state.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace knudsen::md {
+
+Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_bar) {
+  // Automatic width: about 1.1 d in a dilute gas, where cell crossings dominate and larger cells
+  // mean fewer of them; 1 d plus the margin when dense (measured in bench/md_speed).
+  (void)nu_bar;
+  const double target = cell_size > 0.0 ? cell_size : 1.0;
+  // Cells must be wider than d by more than round-off in positions (~1e-13 d).
+  constexpr double smallest = 1.0 + 1e-9;
+  Geometry g;
+  g.box = box;
+  g.walls = walls;
+  for (int a = 0; a < 3; ++a) {
+    int n = std::max(1, static_cast<int>(std::floor(box[a] / target)));
+    while (n > 1 && box[a] / n < smallest) --n;
+    g.cells[a] = n;
+    g.cell_width[a] = box[a] / n;
+    auto& faces = g.faces[static_cast<std::size_t>(a)];
+    faces.resize(static_cast<std::size_t>(n) + 1);
+    for (int c = 0; c <= n; ++c) faces[static_cast<std::size_t>(c)] = c * g.cell_width[a];
+    faces[static_cast<std::size_t>(n)] = box[a];
+  }
+  if (walls) {  // a centre touches the wall half a diameter from it
+    g.faces[0].front() = 0.5;
+    g.faces[0].back() = box.x - 0.5;
+  }
+  const std::array<int, 3> stride{1, g.cells[0], g.cells[0] * g.cells[1]};
+  for (int a = 0; a < 3; ++a) {
+    const int n = g.cells[a];
+    auto& table = g.neighbours[static_cast<std::size_t>(a)];
+    table.resize(static_cast<std::size_t>(n));
+    for (int centre = 0; centre < n; ++centre) {
+      AxisNeighbours& around = table[static_cast<std::size_t>(centre)];
+      for (int k = 0; k < 3; ++k) {
+        int c = centre + k - 1;
+        double shift = 0.0;
+        bool exists = true;
+        if (c < 0 || c >= n) {
+          if (g.periodic(a)) {
+            shift = c < 0 ? -box[a] : box[a];
+            c = c < 0 ? c + n : c - n;
+          } else {
+            exists = false;  // beyond a wall: points at the centre cell, and is masked out
+            c = centre;
+          }
+        }
+        around.index[static_cast<std::size_t>(k)] = c * stride[static_cast<std::size_t>(a)];
+        around.shift[static_cast<std::size_t>(k)] = shift;
+        if (exists) around.exists |= 1U << k;
+      }
+      around.in_row = a == 0 && centre >= 1 && centre + 1 < n;
+    }
+  }
+  return g;
+}
+
+double EngineState::kinetic_energy() const {
+  double sum = 0.0;
+  for (const Particle& p : particles) sum += norm2(p.velocity);
+  return 0.5 * sum;
+}
+
+std::size_t EngineState::memory_bytes() const {
+  std::size_t faces = 0;
+  for (const auto& f : geometry.faces) faces += f.capacity() * sizeof(double);
+  return particles.capacity() * sizeof(Particle) + schedule.capacity() * sizeof(Schedule) +
+         (cell_head.capacity() + cell_next.capacity()) * sizeof(std::int32_t) +
+         occupied.capacity() * sizeof(std::uint64_t) + last_collision.capacity() * sizeof(double) +
+         calendar.memory_bytes() + faces;
+}
+
+}  // namespace knudsen::md
