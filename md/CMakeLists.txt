@@ -1,7 +1,7 @@
 # md/: the event-driven molecular-dynamics engine and its strip measurements (paper Section 2),
 # scenes (TOML), runs with checkpoints, and their output files (HDF5, CSV, JSON).
 # Wall laws register themselves from their own files; list new ones here.
-pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5-serial)
 
 knudsen_add_library(md
   SOURCES

@@ -12,6 +12,15 @@ knudsen_add_test(test_common SOURCES common/test_csv.cpp common/test_atomic_file
                  DEPENDS knudsen::common)
 knudsen_add_test(test_theory SOURCES theory/test_radial_distribution.cpp theory/test_closures.cpp
                  DEPENDS knudsen::theory)
+# md: unit tests, then the physics validations (each short; statistics chosen in each file)
+knudsen_add_test(test_md
+                 SOURCES md/test_scene.cpp md/test_calendar.cpp md/test_strips.cpp md/test_kinematics.cpp
+                         md/test_thermal_wall.cpp md/test_collision_rule.cpp md/test_output.cpp
+                         md/test_resume.cpp md/test_collapse.cpp
+                 DEPENDS knudsen::md PkgConfig::HDF5 nlohmann_json::nlohmann_json)
+knudsen_add_test(test_md_physics
+                 SOURCES md/test_elastic_box.cpp md/test_walls.cpp md/test_cooling.cpp
+                 DEPENDS knudsen::md knudsen::theory)
 knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp
                  DEPENDS knudsen::compare)
 

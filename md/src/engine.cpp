@@ -101,7 +101,6 @@ std::unique_ptr<Engine> make_engine(const Scene& scene) {
 }
 
 void place_particles(EngineState& state, const Scene& scene) {
-  const Geometry& g = state.geometry;
   Random& random = state.random;
   const std::size_t N = scene.N;
   const std::array<int, 3> n = plan_lattice(scene.box, scene.walls, N, "system");
@@ -163,11 +162,19 @@ void place_particles(EngineState& state, const Scene& scene) {
     for (Particle& p : state.particles) p.velocity *= scale;
   }
 
+  state.now = 0.0;
+  state.time_origin = 0.0;
+  assign_cells(state);
+}
+
+void assign_cells(EngineState& state) {
+  const Geometry& g = state.geometry;
   std::fill(state.cell_head.begin(), state.cell_head.end(), -1);
   std::fill(state.occupied.begin(), state.occupied.end(), 0);
-  for (std::size_t k = 0; k < N; ++k) {
+  for (std::size_t k = 0; k < state.size(); ++k) {
     Particle& p = state.particles[k];
     Schedule& s = state.schedule[k];
+    p.time = state.now;
     for (int a = 0; a < 3; ++a) {
       const int c = std::clamp(static_cast<int>(std::floor(p.position[a] / g.cell_width[a])), 0,
                                g.cells[a] - 1);
@@ -176,8 +183,6 @@ void place_particles(EngineState& state, const Scene& scene) {
     p.cell = g.cell_index(s.cell[0], s.cell[1], s.cell[2]);
     state.link_to_cell(static_cast<std::int32_t>(k));
   }
-  state.now = 0.0;
-  state.time_origin = 0.0;
 }
 
 }  // namespace knudsen::md

@@ -58,5 +58,8 @@ std::unique_ptr<Engine> make_engine_unstarted(const Scene& scene);
 
 // Sets up positions, velocities and cells of `state` for the scene (used by make_engine).
 void place_particles(EngineState& state, const Scene& scene);
+// Puts every particle in the cell holding its centre (after positions were set by hand), with
+// local clocks at `state.now`; then call Engine::predict_all().
+void assign_cells(EngineState& state);
 
 }  // namespace knudsen::md

@@ -1,0 +1,169 @@
+// Elastic gas between thermal walls at T_H/T_C = 2 (the paper's Figure 2 system, shorter): the
+// heat flux is uniform across the interior strips, the energy balance closes (what one wall gives
+// the other takes, and the interior carries it), and the collisional flux — eqs 5–6 with the
+// corrected sign — has the kinetic flux's sign and about Enskog's share of it.
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "knudsen/md/run.hpp"
+#include "md_helpers.hpp"
+#include "scenes.hpp"
+
+using namespace knudsen::md;
+using namespace knudsen::md::testing;
+
+namespace {
+// Enskog's collisional-to-kinetic heat-flux ratio at solids fraction ν (Carnahan–Starling g0): the
+// kinetic part of the conductivity is κ0 (1 + (3/5) bρg0)/g0, the collisional transfer part
+// κ0 [(3/5) bρg0 (1 + (3/5) bρg0) + (32/(25π)) (bρg0)²]/g0, with bρ = 4ν.
+double enskog_ratio(double nu) {
+  const double g0 = (2.0 - nu) / (2.0 * std::pow(1.0 - nu, 3));
+  const double y = 4.0 * nu * g0;
+  return (0.6 * y * (1.0 + 0.6 * y) + 32.0 / (25.0 * std::numbers::pi) * y * y) / (1.0 + 0.6 * y);
+}
+}  // namespace
+
+TEST_CASE("Enskog's ratio reproduces the reference values 0.155, 0.397, 0.758") {
+  CHECK(enskog_ratio(0.05) == doctest::Approx(0.155).epsilon(0.003));
+  CHECK(enskog_ratio(0.10) == doctest::Approx(0.397).epsilon(0.003));
+  CHECK(enskog_ratio(0.15) == doctest::Approx(0.758).epsilon(0.003));
+}
+
+TEST_CASE("thermal walls, e = 1: uniform heat flux, closed energy balance, Enskog's flux ratio") {
+  SceneText text;
+  text.Lx = text.Ly = text.Lz = 35.0;
+  text.nu_bar = 0.05;  // N = 4094, the paper's Figure 2 system
+  text.walls = true;
+  text.T_low = 1.0;
+  text.T_high = 2.0;
+  text.equilibrate = 500.0;
+  text.collect = 3000.0;
+  text.quantities = R"(["nu", "T", "q", "Z"])";
+  Run run(text.scene());
+  const RunResults r = run_to_end(run);
+  const StripProfiles& strips = r.strips;
+  const auto rows = strips.reported();
+  REQUIRE(rows.size() == 28);
+  const ProfileColumn& q = *strips.find("q");
+  const ProfileColumn& q_kin = *strips.find("q_kin");
+  const ProfileColumn& q_coll = *strips.find("q_coll");
+  const ProfileColumn& nu = *strips.find("nu");
+
+  // Uniform, as the issue puts it: every interior strip's q within 4 of its standard errors of
+  // the mean. That error is mostly a common mode (the whole profile's flux fluctuates together from
+  // block to block), so the deviations q_s − mean(q) are also tested with their own jackknife
+  // errors from the raw blocks: χ² below dof + 4 sqrt(2 dof). (It comes out well below dof: the
+  // energy between two strips is bounded, so the blocks' flux differences telescope and block
+  // averaging overstates their error — conservative for this test.)
+  const Measurements& m = *run.engine().measurements();
+  std::vector<Block> blocks = m.blocks();
+  auto flux = [&](long without, std::size_t s) {  // engine units (the test needs no conversion)
+    double kin = 0.0, coll = 0.0, duration = 0.0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      if (static_cast<long>(b) == without) continue;
+      kin += blocks[b].strips.field(StripSums::kinetic_flux)[s];
+      coll += blocks[b].strips.field(StripSums::collisional_flux)[s];
+      duration += blocks[b].global.duration;
+    }
+    return (kin + 0.5 * coll) / duration;
+  };
+  auto deviation = [&](long without, std::size_t s) {
+    double mean = 0.0;
+    for (std::size_t k : rows) mean += flux(without, k);
+    return flux(without, s) - mean / static_cast<double>(rows.size());
+  };
+  double chi2 = 0.0;
+  for (std::size_t s : rows) {
+    const Estimate d =
+        jackknife(blocks.size(), [&](long without) { return deviation(without, s); });
+    chi2 += (d.value / d.error) * (d.value / d.error);
+  }
+  double mean = 0.0, mean_var = 0.0;
+  for (std::size_t s : rows) {
+    mean += q.value[s] / static_cast<double>(rows.size());
+    mean_var += q.error[s] * q.error[s] /
+                static_cast<double>(rows.size());  // (the common mode: not reduced by averaging)
+  }
+  const double mean_se = std::sqrt(mean_var);
+  double largest = 0.0;
+  for (std::size_t s : rows) {
+    CHECK(std::abs(q.value[s] - mean) < 4.0 * q.error[s]);
+    largest = std::max(largest, std::abs(q.value[s] / mean - 1.0));
+  }
+  MESSAGE("largest relative deviation of a strip's q from the mean: ", largest);
+  const double dof = static_cast<double>(rows.size() - 1);
+  MESSAGE("q = ", mean, " +- ", mean_se, " (paper units); deviations from uniform: chi2 = ", chi2,
+          " for ", dof, " degrees of freedom");
+  CHECK(chi2 < dof + 4.0 * std::sqrt(2.0 * dof));
+  CHECK(mean < 0.0);  // heat flows from the hot wall at x = L_x towards x = 0
+
+  // Energy balance: the wall at x = 0 takes what the wall at x = L_x gives, and the interior
+  // carries the same flux (each within 4 standard errors).
+  const Estimate low = *r.heat_flux_wall_low, high = *r.heat_flux_wall_high;
+  MESSAGE("wall fluxes: x = 0: ", low.value, " +- ", low.error, ", x = L: ", high.value, " +- ",
+          high.error);
+  CHECK(std::abs(low.value - high.value) < 4.0 * std::hypot(low.error, high.error));
+  CHECK(std::abs(mean - 0.5 * (low.value + high.value)) <
+        4.0 * std::hypot(mean_se, 0.5 * std::hypot(low.error, high.error)));
+
+  // Same sign in every interior strip (eq 5 with ΔE2 − ΔE1), and Enskog's share outside the
+  // Knudsen layers (2.5 mean free paths λ = d/(6√2 ν) from each wall).
+  double measured_coll = 0.0, measured_kin = 0.0, enskog_coll = 0.0, var_coll = 0.0, var_kin = 0.0;
+  for (std::size_t s : rows) {
+    CHECK(q_kin.value[s] < 0.0);
+    CHECK(q_coll.value[s] < 0.0);
+    const double lambda = 1.0 / (6.0 * std::sqrt(2.0) * nu.value[s]) / text.Lx;
+    if (strips.x[s] < 2.5 * lambda || strips.x[s] > 1.0 - 2.5 * lambda) continue;
+    measured_coll += q_coll.value[s];
+    measured_kin += q_kin.value[s];
+    enskog_coll += enskog_ratio(nu.value[s]) * q_kin.value[s];
+    var_coll += q_coll.error[s] * q_coll.error[s];
+    var_kin += q_kin.error[s] * q_kin.error[s];
+  }
+  const double ratio = measured_coll / enskog_coll;
+  const double ratio_se = ratio * std::sqrt(var_coll / (measured_coll * measured_coll) +
+                                            var_kin / (measured_kin * measured_kin));
+  MESSAGE("q_coll / q_kin = ", measured_coll / measured_kin, "; measured over Enskog's = ", ratio,
+          " +- ", ratio_se);
+  // Enskog's theory is itself approximate (molecular chaos at contact); at ν ≈ 0.05 its transport
+  // coefficients are within a few percent of MD. Tolerance: 10% plus 3 standard errors.
+  CHECK(std::abs(ratio - 1.0) < 0.10 + 3.0 * ratio_se);
+}
+
+// The paper's Figure 7 system (e = 0.9, ν̄ = 0.05, T_H = T_C), shorter: the energy balance
+// dq/dx = −γ (eq 18) holds strip by strip (residuals within their errors: rms of residual/error
+// about 1, none beyond 4.5 errors among 28 strips), and what the walls put in is what the
+// collisions dissipate.
+TEST_CASE("thermal walls, e = 0.9: dq/dx = -gamma strip by strip, wall input = dissipation") {
+  SceneText text;
+  text.Lx = text.Ly = text.Lz = 35.0;
+  text.nu_bar = 0.05;
+  text.e = 0.9;
+  text.walls = true;
+  text.T_low = 1.0;
+  text.T_high = 1.0;
+  text.equilibrate = 300.0;
+  text.collect = 1500.0;
+  text.quantities = R"(["q", "gamma"])";
+  Run run(text.scene());
+  const RunResults r = run_to_end(run);
+  REQUIRE(r.energy_balance_residual_rms_se);
+  MESSAGE("energy balance: max |dq/dx + gamma| = ", *r.energy_balance_residual_max,
+          " (paper units), rms of "
+          "residual/error = ",
+          *r.energy_balance_residual_rms_se, ", largest ", *r.energy_balance_residual_max_se);
+  CHECK(*r.energy_balance_residual_rms_se < 1.6);
+  CHECK(*r.energy_balance_residual_max_se < 4.5);
+  // walls' input q(0) − q(L) against the whole box's dissipation ∫ γ dx (L_x = 1)
+  const Estimate in = {r.heat_flux_wall_low->value - r.heat_flux_wall_high->value,
+                       std::hypot(r.heat_flux_wall_low->error, r.heat_flux_wall_high->error)};
+  const Estimate lost = *r.dissipation_rate;
+  MESSAGE("walls put in ", in.value, " +- ", in.error, "; collisions dissipate ", lost.value,
+          " +- ", lost.error);
+  CHECK(std::abs(in.value - lost.value) < 4.0 * std::hypot(in.error, lost.error));
+  CHECK(r.heat_flux_wall_low->value > 0.0);  // heat flows in at both walls
+  CHECK(r.heat_flux_wall_high->value < 0.0);
+}
