@@ -27,3 +27,5 @@ knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp
 # End-to-end: the knudsen executable on files, checked by a shell script.
 add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TARGET_FILE:knudsen>
                                ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_md COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_md.sh $<TARGET_FILE:knudsen>)
+set_tests_properties(cli_md PROPERTIES TIMEOUT 300)
