@@ -21,3 +21,7 @@ knudsen_add_library(md
     src/specular_wall.cpp
   DEPENDS knudsen::common
   PRIVATE_DEPENDS fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::HDF5)
+# The event loop's helpers are inline functions: keep them out of the dynamic symbol table so that
+# they are called (or inlined) directly, never through the PLT. sqrt need not set errno (it never
+# sees a negative argument); neither flag changes a single result.
+target_compile_options(knudsen_md PRIVATE -fvisibility-inlines-hidden -fno-math-errno)

@@ -22,7 +22,8 @@ class EngineImpl final : public Engine {
     state_.schedule.resize(N);
     state_.cell_head.assign(state_.geometry.cell_count(), -1);
     state_.cell_next.assign(N, -1);
-    state_.occupied.assign(state_.geometry.cell_count() / 64 + 1, 0);
+    state_.occupied.assign(state_.geometry.cell_count() / 64 + 2, 0);
+    state_.occupied_y.assign(state_.geometry.cell_count() / 64 + 2, 0);
     if constexpr (Dissipation::dissipative) {
       state_.last_collision.assign(N, -std::numeric_limits<double>::infinity());
     }
@@ -171,6 +172,7 @@ void assign_cells(EngineState& state) {
   const Geometry& g = state.geometry;
   std::fill(state.cell_head.begin(), state.cell_head.end(), -1);
   std::fill(state.occupied.begin(), state.occupied.end(), 0);
+  std::fill(state.occupied_y.begin(), state.occupied_y.end(), 0);
   for (std::size_t k = 0; k < state.size(); ++k) {
     Particle& p = state.particles[k];
     Schedule& s = state.schedule[k];

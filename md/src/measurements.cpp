@@ -128,11 +128,15 @@ void Measurements::share(double* field, int strip_i, int strip_j, double value) 
   }
 }
 
+// The straight path of a centre from x0 over `duration` at x-velocity vx (v2 = C²), split into
+// pieces by the strip faces it crosses. Time is proportional to x-distance along the path, so
+// each piece's time, and the time integral of each sphere–slab cap over it, are x-integrals times
+// dt/dx = duration / |Δx|: exact, with no division by vx.
 void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
                                double duration) const {
   if (!(duration > 0.0)) return;
   const double w = strip_width_;
-  const double r = sphere_radius;
+  constexpr double r = sphere_radius;
   const double x1 = x0 + vx * duration;
   const double lo = std::min(x0, x1);
   const double hi = std::max(x0, x1);
@@ -141,63 +145,83 @@ void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
   double* volume_time = sums.field(StripSums::volume_time);
   double* v2_time = sums.field(StripSums::v2_time);
   double* kinetic_flux = sums.field(StripSums::kinetic_flux);
-  // Index of strip s (unwrapped: a periodic path may run past x = L_x), or −1 beyond a wall.
-  auto index = [&](long s) -> int {
-    if (walls_) return s < 0 || s >= strips_ ? -1 : static_cast<int>(s);
-    return static_cast<int>(((s % strips_) + strips_) % strips_);
+  const double energy_flux = 0.5 * v2 * vx;  // ½ C² C_x (eq 4)
+  const bool T = quantities_.T, q = quantities_.q, nu = quantities_.nu;
+  const int S = strips_;
+  auto index = [&](long s) -> int {  // strip s, unwrapped: a periodic path may run past L_x
+    if (walls_) return s < 0 || s >= S ? -1 : static_cast<int>(s);
+    return static_cast<int>(((s % S) + S) % S);
   };
-  // ∫ cap(h(x(t))) dt over the part of [a, b] where the plane at `face` is within r, h = |x −
-  // face|: a cubic in x on that part, so Simpson's rule is exact.
-  auto cap_integral = [&](double a, double b, double tau, double from, double to, double face) {
-    const double u = std::max(a, from);
-    const double v = std::min(b, to);
-    if (b > a) {
-      if (!(v > u)) return 0.0;
-      const double share = tau * (v - u) / (b - a);
-      return share / 6.0 *
-             (cap_volume(std::abs(u - face)) + 4.0 * cap_volume(std::abs(0.5 * (u + v) - face)) +
-              cap_volume(std::abs(v - face)));
-    }
-    return a >= from && a <= to ? tau * cap_volume(std::abs(a - face)) : 0.0;
+  // ∫ (cap beyond the face at distance h = |x − face|) dt over the part of [a, b] within r of it:
+  // h runs over [h_near, h_far] and the x-integral is cap_moment(r − h_near) − cap_moment(r −
+  // h_far).
+  auto cap_time = [](double h_near, double h_far, double dt_dx) {  // (h_near < r)
+    return dt_dx * (cap_moment(sphere_radius - h_near) -
+                    cap_moment(sphere_radius - std::min(h_far, sphere_radius)));
   };
-  auto piece = [&](long s, double a, double b, double tau) {
+  // A path (almost) parallel to the walls is one piece at fixed x. Below 1e-8 d the error of that
+  // (cap′ × length) is smaller than the round-off of the exact form (ε × cap_moment / length).
+  if (length < 1e-8) {
+    const double x = 0.5 * (lo + hi);
+    const long s = static_cast<long>(std::floor(x * inverse_strip_width_));
     const int k = index(s);
-    if (k < 0) return;  // (only by round-off at a wall)
-    centre_time[k] += tau;
-    if (quantities_.T) v2_time[k] += v2 * tau;
-    if (quantities_.q) kinetic_flux[k] += 0.5 * v2 * vx * tau;  // eq 4
-    if (quantities_.nu) {
-      volume_time[k] += sphere_volume * tau;
-      const double lower = static_cast<double>(s) * w;
-      const double upper = static_cast<double>(s + 1) * w;
-      // the cap below the lower face belongs to strip s − 1, the one above the upper to s + 1
-      const int below = index(s - 1);
+    if (k < 0) return;
+    centre_time[k] += duration;
+    if (T) v2_time[k] += v2 * duration;
+    if (q) kinetic_flux[k] += energy_flux * duration;
+    if (nu) {
+      volume_time[k] += sphere_volume * duration;
+      const int below = index(s - 1), above = index(s + 1);
+      const double cap_below = duration * cap_volume(std::max(x - static_cast<double>(s) * w, 0.0));
+      const double cap_above =
+          duration * cap_volume(std::max(static_cast<double>(s + 1) * w - x, 0.0));
       if (below >= 0) {
-        const double transfer = cap_integral(a, b, tau, lower, lower + r, lower);
-        volume_time[k] -= transfer;
-        volume_time[below] += transfer;
+        volume_time[k] -= cap_below;
+        volume_time[below] += cap_below;
       }
-      const int above = index(s + 1);
       if (above >= 0) {
-        const double transfer = cap_integral(a, b, tau, upper - r, upper, upper);
-        volume_time[k] -= transfer;
-        volume_time[above] += transfer;
+        volume_time[k] -= cap_above;
+        volume_time[above] += cap_above;
       }
     }
-  };
+    return;
+  }
+  const double dt_dx = duration / length;
   long s = static_cast<long>(std::floor(lo * inverse_strip_width_));
+  int k = index(s);
+  double lower = static_cast<double>(s) * w;
   double a = lo;
   while (true) {
-    const double face = static_cast<double>(s + 1) * w;
-    const double b = std::min(hi, face);
-    if (length == 0.0) {
-      piece(s, a, a, duration);
-      break;
+    const double upper = lower + w;
+    const double b = std::min(hi, upper);
+    if (b > a && k >= 0) {
+      const double tau = (b - a) * dt_dx;
+      centre_time[k] += tau;
+      if (T) v2_time[k] += v2 * tau;
+      if (q) kinetic_flux[k] += energy_flux * tau;
+      if (nu) {
+        volume_time[k] += sphere_volume * tau;
+        // the cap below the lower face belongs to the strip below, the one above the upper face
+        // to the strip above (none beyond a wall: a centre stays d/2 from it)
+        const double near_lower = std::max(a - lower, 0.0);
+        if (near_lower < r && (k > 0 || !walls_)) {
+          const double transfer = cap_time(near_lower, b - lower, dt_dx);
+          volume_time[k] -= transfer;
+          volume_time[k > 0 ? k - 1 : S - 1] += transfer;
+        }
+        const double near_upper = std::max(upper - b, 0.0);
+        if (near_upper < r && (k < S - 1 || !walls_)) {
+          const double transfer = cap_time(near_upper, upper - a, dt_dx);
+          volume_time[k] -= transfer;
+          volume_time[k < S - 1 ? k + 1 : 0] += transfer;
+        }
+      }
     }
-    if (b > a) piece(s, a, b, duration * (b - a) / length);
     if (b >= hi) break;
     a = std::max(a, b);
+    lower = upper;
     ++s;
+    k = walls_ ? (s < S ? static_cast<int>(s) : -1) : (k + 1 < S ? k + 1 : 0);
   }
 }
 

@@ -151,6 +151,7 @@ void Run::save(std::ostream& out, double wall_seconds) const {
   w.put(s.cell_head);
   w.put(s.cell_next);
   w.put(s.occupied);
+  w.put(s.occupied_y);
   w.put(s.last_collision);
   for (int k = 0; k < Random::state_words; ++k) w.put(s.random.state()[k]);
   w.put(s.now);
@@ -200,6 +201,7 @@ std::unique_ptr<Run> Run::resume(const Scene& scene, std::istream& in, const std
   r.get(s.cell_head);
   r.get(s.cell_next);
   r.get(s.occupied);
+  r.get(s.occupied_y);
   r.get(s.last_collision);
   if (s.particles.size() != N || s.schedule.size() != N || s.cell_next.size() != N ||
       s.cell_head.size() != cells || s.occupied.size() != words ||

@@ -30,6 +30,7 @@ Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_
     g.faces[0].back() = box.x - 0.5;
   }
   const std::array<int, 3> stride{1, g.cells[0], g.cells[0] * g.cells[1]};
+  const std::array<int, 3> stride_y_major{g.cells[1], 1, g.cells[0] * g.cells[1]};
   for (int a = 0; a < 3; ++a) {
     const int n = g.cells[a];
     auto& table = g.neighbours[static_cast<std::size_t>(a)];
@@ -50,10 +51,12 @@ Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_
           }
         }
         around.index[static_cast<std::size_t>(k)] = c * stride[static_cast<std::size_t>(a)];
+        around.index_y_major[static_cast<std::size_t>(k)] =
+            c * stride_y_major[static_cast<std::size_t>(a)];
         around.shift[static_cast<std::size_t>(k)] = shift;
         if (exists) around.exists |= 1U << k;
       }
-      around.in_row = a == 0 && centre >= 1 && centre + 1 < n;
+      around.in_row = centre >= 1 && centre + 1 < n;
     }
   }
   return g;
@@ -70,8 +73,8 @@ std::size_t EngineState::memory_bytes() const {
   for (const auto& f : geometry.faces) faces += f.capacity() * sizeof(double);
   return particles.capacity() * sizeof(Particle) + schedule.capacity() * sizeof(Schedule) +
          (cell_head.capacity() + cell_next.capacity()) * sizeof(std::int32_t) +
-         occupied.capacity() * sizeof(std::uint64_t) + last_collision.capacity() * sizeof(double) +
-         calendar.memory_bytes() + faces;
+         (occupied.capacity() + occupied_y.capacity()) * sizeof(std::uint64_t) +
+         last_collision.capacity() * sizeof(double) + calendar.memory_bytes() + faces;
 }
 
 }  // namespace knudsen::md

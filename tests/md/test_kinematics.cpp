@@ -24,7 +24,7 @@ TEST_CASE("contact prediction: earlier root of |r + v t| = d, rejections, and ov
     const Vec3 v = b.velocity - a.velocity;
     if (norm2(r) <= 1.0) continue;
     double best = never;
-    const bool hit = sooner_contact(a, b, Vec3{}, 0.0, best);
+    const bool hit = sooner_contact(a, b, Vec3{} - a.position, 0.0, best);
     // reference: solve v² t² + 2 (r·v) t + r² − 1 = 0 directly
     const double A = norm2(v), B = dot(r, v), C = norm2(r) - 1.0, D = B * B - A * C;
     const bool expected = B < 0.0 && D > 0.0;
@@ -35,7 +35,7 @@ TEST_CASE("contact prediction: earlier root of |r + v t| = d, rejections, and ov
       CHECK(best == doctest::Approx(t).epsilon(1e-10));
       // a bound that is earlier rejects it
       double earlier = 0.999 * t;
-      CHECK_FALSE(sooner_contact(a, b, Vec3{}, 0.0, earlier));
+      CHECK_FALSE(sooner_contact(a, b, Vec3{} - a.position, 0.0, earlier));
     }
   }
   CHECK(found > 500);  // (about 7% of random pairs meet)
@@ -44,9 +44,9 @@ TEST_CASE("contact prediction: earlier root of |r + v t| = d, rejections, and ov
   b.position = {1.0 - 1e-13, 0, 0};
   b.velocity = {-1, 0, 0};
   double best = never;
-  CHECK(sooner_contact(a, b, Vec3{}, 0.0, best));
+  CHECK(sooner_contact(a, b, Vec3{} - a.position, 0.0, best));
   CHECK(best == 0.0);
   b.velocity = {1, 0, 0};  // overlapping but separating: no collision
   best = never;
-  CHECK_FALSE(sooner_contact(a, b, Vec3{}, 0.0, best));
+  CHECK_FALSE(sooner_contact(a, b, Vec3{} - a.position, 0.0, best));
 }

@@ -160,40 +160,59 @@ class EventLoop {
 
   void cross(std::int32_t i, double t) {
     advance(i, t);
+    switch (s_.schedule[static_cast<std::size_t>(i)].crossing) {
+      case 0:
+        cross_along<0>(i, -1, t);
+        break;
+      case 1:
+        cross_along<0>(i, +1, t);
+        break;
+      case 2:
+        cross_along<1>(i, -1, t);
+        break;
+      case 3:
+        cross_along<1>(i, +1, t);
+        break;
+      case 4:
+        cross_along<2>(i, -1, t);
+        break;
+      default:
+        cross_along<2>(i, +1, t);
+        break;
+    }
+  }
+
+  // i (at time t) leaves its cell through a face normal to Axis, moving by `step` = ±1 cells.
+  template <int Axis>
+  void cross_along(std::int32_t i, int step, double t) {
     Particle& p = s_.particles[static_cast<std::size_t>(i)];
     Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
-    const int axis = next.crossing >> 1;
-    const int step = (next.crossing & 1) ? 1 : -1;
     const Geometry& g = s_.geometry;
-    int c = next.cell[axis] + step;
-    if constexpr (Boundary::has_walls) {
-      if (axis == 0 && (c < 0 || c >= g.cells[0])) {
+    const int n = g.cells[Axis];
+    int c = next.cell[Axis] + step;
+    if constexpr (Axis == 0 && Boundary::has_walls) {
+      if (c < 0 || c >= n) {  // the outer faces in x are the walls' contact planes
         hit_wall(i, c < 0 ? 0 : 1, t);
         return;
       }
     }
     ++s_.counters.crossings;
     if (c < 0) {  // periodic: leave through the low face, enter through the high one
-      c = g.cells[axis] - 1;
-      p.position[axis] += g.box[axis];
-    } else if (c >= g.cells[axis]) {
+      c = n - 1;
+      component<Axis>(p.position) += component<Axis>(g.box);
+    } else if (c >= n) {
       c = 0;
-      p.position[axis] -= g.box[axis];
+      component<Axis>(p.position) -= component<Axis>(g.box);
     }
     s_.unlink_from_cell(i);
-    next.cell[axis] = static_cast<std::int16_t>(c);
+    next.cell[Axis] = static_cast<std::int16_t>(c);
     p.cell = g.cell_index(next.cell[0], next.cell[1], next.cell[2]);
     s_.link_to_cell(i);
-    // Only the layer of cells that has just become adjacent can hold a new partner.
+    // Only the layer of cells that has just become adjacent can hold a new partner; the collision
+    // found before is kept.
     double best = next.collision_time - t;
-    if (axis == 0) {
-      scan_layer<0>(i, step, best);
-    } else if (axis == 1) {
-      scan_layer<1>(i, step, best);
-    } else {
-      scan_layer<2>(i, step, best);
-    }
-    predict_axis(i, axis);
+    scan_layer<Axis>(i, step, best);
+    predict_axis<Axis>(i);
     choose_crossing(i);
     reschedule(i);
   }
@@ -236,7 +255,7 @@ class EventLoop {
             table[2][static_cast<std::size_t>(next.cell[2])]};
   }
 
-  // Occupancy of the three cells of a row (offsets −1, 0, +1 in x), as bits 0–2.
+  // Occupancy of the three cells of a row along x (offsets −1, 0, +1), as bits 0–2.
   std::uint32_t row_bits(const Neighbourhood& around, int base) const {
     if (around.x.in_row) return s_.occupied_run(static_cast<std::size_t>(base + around.x.index[0]));
     return static_cast<std::uint32_t>(
@@ -259,31 +278,42 @@ class EventLoop {
   void scan_all(std::int32_t i, double& best) {
     const Neighbourhood around = neighbourhood(s_.schedule[static_cast<std::size_t>(i)]);
     std::uint32_t occupied = 0;
-    for (int z = 0; z < 3; ++z) {
-      for (int y = 0; y < 3; ++y) {
-        occupied |= row_bits(around, around.z.index[static_cast<std::size_t>(z)] +
-                                         around.y.index[static_cast<std::size_t>(y)])
-                    << (9 * z + 3 * y);
+    for (std::size_t z = 0; z < 3; ++z) {
+      for (std::size_t y = 0; y < 3; ++y) {
+        occupied |= row_bits(around, around.z.index[z] + around.y.index[y]) << (9 * z + 3 * y);
       }
     }
     if constexpr (Boundary::has_walls) occupied &= existing(around);
     visit(i, around, occupied, best);
   }
 
-  // The layer of 9 cells that has just become adjacent after a crossing along Axis, `step` = ±1.
+  // The layer of 9 cells that has just become adjacent after a crossing along Axis, `step` = ±1:
+  // three rows of three, along x for a layer normal to y or z, along y (the y-major bitmap) for
+  // one normal to x.
   template <int Axis>
   void scan_layer(std::int32_t i, int step, double& best) {
-    const Neighbourhood around = neighbourhood(s_.schedule[static_cast<std::size_t>(i)]);
+    const Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
+    const Neighbourhood around = neighbourhood(next);
     const auto k = static_cast<std::size_t>(step + 1);
     std::uint32_t occupied = 0;
     if constexpr (Axis == 0) {
       if (!(around.x.exists >> k & 1U)) return;  // a wall is next
       for (std::size_t z = 0; z < 3; ++z) {
-        for (std::size_t y = 0; y < 3; ++y) {
-          const auto cell =
-              static_cast<std::size_t>(around.z.index[z] + around.y.index[y] + around.x.index[k]);
-          occupied |= static_cast<std::uint32_t>(s_.is_occupied(cell)) << (9 * z + 3 * y + k);
+        const int row = around.z.index_y_major[z] + around.x.index_y_major[k];
+        std::uint32_t bits;
+        if (around.y.in_row) {
+          bits = EngineState::three_bits(s_.occupied_y,
+                                         static_cast<std::size_t>(row + around.y.index_y_major[0]));
+        } else {
+          bits = 0;
+          for (std::size_t y = 0; y < 3; ++y) {
+            bits |= static_cast<std::uint32_t>(EngineState::bit(
+                        s_.occupied_y, static_cast<std::size_t>(row + around.y.index_y_major[y])))
+                    << y;
+          }
         }
+        // spread bits y = 0, 1, 2 to positions 9z + 3y + k
+        occupied |= ((bits & 1U) | (bits & 2U) << 2 | (bits & 4U) << 4) << (9 * z + k);
       }
     } else if constexpr (Axis == 1) {
       for (std::size_t z = 0; z < 3; ++z) {
@@ -298,6 +328,18 @@ class EventLoop {
     visit(i, around, occupied, best);
   }
 
+  // Offsets (x, y, z) of bit 9z + 3y + x.
+  struct BitOffsets {
+    std::uint8_t x, y, z;
+  };
+  static constexpr std::array<BitOffsets, 27> bit_offsets = [] {
+    std::array<BitOffsets, 27> table{};
+    for (std::uint8_t b = 0; b < 27; ++b)
+      table[b] = {static_cast<std::uint8_t>(b % 3), static_cast<std::uint8_t>(b / 3 % 3),
+                  static_cast<std::uint8_t>(b / 9)};
+    return table;
+  }();
+
   // Tests i against every particle in the cells whose bits are set; records the soonest contact.
   void visit(std::int32_t i, const Neighbourhood& around, std::uint32_t occupied, double& best) {
     Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
@@ -305,15 +347,15 @@ class EventLoop {
     const double now = s_.now;
     std::int32_t partner = -1;
     while (occupied != 0) {
-      const auto bit = static_cast<unsigned>(std::countr_zero(occupied));
+      const BitOffsets o = bit_offsets[static_cast<std::size_t>(std::countr_zero(occupied))];
       occupied &= occupied - 1;
-      const std::size_t x = bit % 3U, y = (bit / 3U) % 3U, z = bit / 9U;
-      const Vec3 image{around.x.shift[x], around.y.shift[y], around.z.shift[z]};
-      const int cell = around.z.index[z] + around.y.index[y] + around.x.index[x];
+      const Vec3 offset{around.x.shift[o.x] - a.position.x, around.y.shift[o.y] - a.position.y,
+                        around.z.shift[o.z] - a.position.z};
+      const int cell = around.z.index[o.z] + around.y.index[o.y] + around.x.index[o.x];
       for (std::int32_t j = s_.cell_head[static_cast<std::size_t>(cell)]; j >= 0;
            j = s_.cell_next[static_cast<std::size_t>(j)]) {
         if (j != i &&
-            sooner_contact(a, s_.particles[static_cast<std::size_t>(j)], image, now, best)) {
+            sooner_contact(a, s_.particles[static_cast<std::size_t>(j)], offset, now, best)) {
           partner = j;
         }
       }
@@ -325,22 +367,23 @@ class EventLoop {
     }
   }
 
-  // When i next crosses a face of its cell along `axis` (or touches a wall: the outer faces in x
+  // When i next crosses a face of its cell along Axis (or touches a wall: the outer faces in x
   // are then the contact planes). Round-off can put a centre a hair beyond a face; the delay is
   // then 0.
-  void predict_axis(std::int32_t i, int axis) {
+  template <int Axis>
+  void predict_axis(std::int32_t i) {
     const Particle& p = s_.particles[static_cast<std::size_t>(i)];
     Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
-    const double v = p.velocity[axis];
-    const auto& faces = s_.geometry.faces[static_cast<std::size_t>(axis)];
-    const auto c = static_cast<std::size_t>(next.cell[static_cast<std::size_t>(axis)]);
+    const double v = component<Axis>(p.velocity);
+    const double* faces = s_.geometry.faces[Axis].data();
+    const auto c = static_cast<std::size_t>(next.cell[Axis]);
     double t = never;
     if (v > 0.0) {
-      t = p.time + std::max((faces[c + 1] - p.position[axis]) / v, 0.0);
+      t = p.time + std::max((faces[c + 1] - component<Axis>(p.position)) / v, 0.0);
     } else if (v < 0.0) {
-      t = p.time + std::max((faces[c] - p.position[axis]) / v, 0.0);
+      t = p.time + std::max((faces[c] - component<Axis>(p.position)) / v, 0.0);
     }
-    next.axis_time[static_cast<std::size_t>(axis)] = t;
+    next.axis_time[Axis] = t;
   }
 
   // The next crossing: the earliest of the three axes.
@@ -355,9 +398,9 @@ class EventLoop {
   }
 
   void predict_crossing(std::int32_t i) {
-    predict_axis(i, 0);
-    predict_axis(i, 1);
-    predict_axis(i, 2);
+    predict_axis<0>(i);
+    predict_axis<1>(i);
+    predict_axis<2>(i);
     choose_crossing(i);
   }
 

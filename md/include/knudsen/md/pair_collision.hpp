@@ -12,20 +12,22 @@ namespace knudsen::md {
 
 constexpr double never = std::numeric_limits<double>::infinity();
 
-// If particles a (at time `now`) and b (at its own clock, seen through the periodic image
-// `shift`) touch sooner than `best` from now, sets `best` to that delay and returns true.
+// If particles a (at time `now`) and b (at its own clock, seen through a periodic image) touch
+// sooner than `best` from now, sets `best` to that delay and returns true.
 //
 // With r, v the relative position and velocity at `now`, contact is |r + v t| = 1, the earlier
 // root t = (r² − 1) / (−r·v + sqrt((r·v)² − v² (r² − 1))), written so that nothing cancels. A pair
 // that is moving apart (r·v ≥ 0) never touches. A pair that overlaps by round-off and approaches
 // touches now (t = 0): the stable prediction, so that an overlap can never grow. The comparison
 // with `best` is made before the square root and the division, which most candidates never reach.
-inline bool sooner_contact(const Particle& a, const Particle& b, const Vec3& shift, double now,
-                           double& best) {
+//
+// `offset` is the image shift minus a's position (the same for every candidate of a cell).
+KNUDSEN_HOT_INLINE bool sooner_contact(const Particle& a, const Particle& b, const Vec3& offset,
+                                       double now, double& best) {
   const double lag = now - b.time;
-  const Vec3 r{b.position.x + b.velocity.x * lag + shift.x - a.position.x,
-               b.position.y + b.velocity.y * lag + shift.y - a.position.y,
-               b.position.z + b.velocity.z * lag + shift.z - a.position.z};
+  const Vec3 r{b.position.x + b.velocity.x * lag + offset.x,
+               b.position.y + b.velocity.y * lag + offset.y,
+               b.position.z + b.velocity.z * lag + offset.z};
   const Vec3 v = b.velocity - a.velocity;
   const double rv = dot(r, v);
   if (rv >= 0.0) return false;

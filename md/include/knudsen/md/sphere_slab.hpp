@@ -19,6 +19,13 @@ constexpr double cap_volume(double h) {
   return std::numbers::pi * depth * depth * (2.0 * sphere_radius + h) / 3.0;
 }
 
+// ∫ cap_volume(h) dh from h = r − s to h = r, i.e. over the last s of the cap's range:
+// with s = r − h, cap = π (r s² − s³/3), so the integral is π s³ (4r − s) / 12. The integral of
+// the cap over [h₁, h₂] is cap_moment(r − h₁) − cap_moment(r − h₂).
+constexpr double cap_moment(double s) {
+  return std::numbers::pi * s * s * s * (4.0 * sphere_radius - s) / 12.0;
+}
+
 // Volume of the sphere centred at x inside the slab [lower, upper] (upper − lower ≥ d/2 not
 // required): the sphere's volume minus the caps beyond each face.
 constexpr double slab_volume(double x, double lower, double upper) {

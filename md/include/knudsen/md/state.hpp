@@ -15,6 +15,9 @@
 #include "knudsen/md/random.hpp"
 #include "knudsen/md/vec3.hpp"
 
+// For the few helpers of the event loop's hot path that the compiler would otherwise call.
+#define KNUDSEN_HOT_INLINE [[gnu::always_inline]] inline
+
 namespace knudsen::md {
 
 // One particle's trajectory: position at its local clock `time` (local clocks: a particle is
@@ -53,10 +56,11 @@ static_assert(sizeof(Schedule) == 56);
 // the linear cell index, the periodic image shift, and whether it exists (not beyond a wall).
 // Tabulated once, so that a scan never computes a wrap.
 struct AxisNeighbours {
-  std::array<int, 3> index{};
+  std::array<int, 3> index{};          // term of the linear (x-major) cell index
+  std::array<int, 3> index_y_major{};  // term of the y-major index ((z n_x + x) n_y + y)
   std::array<double, 3> shift{};
   unsigned exists = 0;  // bit k: offset k − 1
-  bool in_row = false;  // offsets −1, 0, +1 are three consecutive cells (x only: no wrap)
+  bool in_row = false;  // offsets −1, 0, +1 are three consecutive cells (no wrap, no wall)
 };
 
 struct Geometry {
@@ -94,33 +98,49 @@ struct EngineState {
   std::vector<std::int32_t> cell_head;  // first particle of each cell, −1 if empty
   std::vector<std::int32_t> cell_next;  // next particle in the same cell, −1 at the end
   // One bit per cell, set if it holds a particle: a scan tests 9 or 27 bits in a few kB of L1
-  // cache and follows only occupied cells (in a dilute gas almost every cell is empty).
+  // cache and follows only occupied cells (in a dilute gas almost every cell is empty). Kept twice:
+  // x-major (the linear cell index) and y-major, so that the three cells of any row of a scan —
+  // along x, or along y for the layer met after a crossing in x — are three adjacent bits.
   std::vector<std::uint64_t> occupied;
-  bool is_occupied(std::size_t cell) const { return (occupied[cell >> 6] >> (cell & 63)) & 1U; }
-  // Bits of cells cell, cell + 1, cell + 2: one unaligned load of the 16 bits around them (the
-  // array has a spare word at the end).
-  std::uint32_t occupied_run(std::size_t cell) const {
+  std::vector<std::uint64_t> occupied_y;
+  KNUDSEN_HOT_INLINE static bool bit(const std::vector<std::uint64_t>& map, std::size_t k) {
+    return (map[k >> 6] >> (k & 63)) & 1U;
+  }
+  // Bits k, k + 1, k + 2 of a map: one unaligned load of the 16 bits around them (the maps have a
+  // spare word at the end).
+  KNUDSEN_HOT_INLINE static std::uint32_t three_bits(const std::vector<std::uint64_t>& map,
+                                                     std::size_t k) {
     std::uint16_t bits;
-    std::memcpy(&bits, reinterpret_cast<const unsigned char*>(occupied.data()) + (cell >> 3),
-                sizeof bits);
-    return (static_cast<std::uint32_t>(bits) >> (cell & 7)) & 7U;
+    std::memcpy(&bits, reinterpret_cast<const unsigned char*>(map.data()) + (k >> 3), sizeof bits);
+    return (static_cast<std::uint32_t>(bits) >> (k & 7)) & 7U;
   }
-  void mark(std::size_t cell, bool full) {
-    const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
-    occupied[cell >> 6] = full ? (occupied[cell >> 6] | bit) : (occupied[cell >> 6] & ~bit);
+  KNUDSEN_HOT_INLINE static void set_bit(std::vector<std::uint64_t>& map, std::size_t k, bool on) {
+    const std::uint64_t mask = std::uint64_t{1} << (k & 63);
+    map[k >> 6] = on ? (map[k >> 6] | mask) : (map[k >> 6] & ~mask);
   }
-  void link_to_cell(std::int32_t i) {
+  bool is_occupied(std::size_t cell) const { return bit(occupied, cell); }
+  std::uint32_t occupied_run(std::size_t cell) const { return three_bits(occupied, cell); }
+  // The y-major index of a cell: ((z n_x + x) n_y + y).
+  KNUDSEN_HOT_INLINE std::size_t y_major(const std::array<std::int16_t, 3>& c) const {
+    return static_cast<std::size_t>((c[2] * geometry.cells[0] + c[0]) * geometry.cells[1] + c[1]);
+  }
+  KNUDSEN_HOT_INLINE void mark(std::int32_t i, bool full) {
+    set_bit(occupied, static_cast<std::size_t>(particles[static_cast<std::size_t>(i)].cell), full);
+    set_bit(occupied_y, y_major(schedule[static_cast<std::size_t>(i)].cell), full);
+  }
+  KNUDSEN_HOT_INLINE void link_to_cell(std::int32_t i) {
     const auto cell = static_cast<std::size_t>(particles[static_cast<std::size_t>(i)].cell);
     cell_next[static_cast<std::size_t>(i)] = cell_head[cell];
+    if (cell_head[cell] < 0) mark(i, true);
     cell_head[cell] = i;
-    mark(cell, true);
   }
-  void unlink_from_cell(std::int32_t i) {  // cells hold a few particles: walk the list
+  KNUDSEN_HOT_INLINE void unlink_from_cell(
+      std::int32_t i) {  // cells hold a few particles: walk the list
     const auto cell = static_cast<std::size_t>(particles[static_cast<std::size_t>(i)].cell);
     std::int32_t* link = &cell_head[cell];
     while (*link != i) link = &cell_next[static_cast<std::size_t>(*link)];
     *link = cell_next[static_cast<std::size_t>(i)];
-    if (cell_head[cell] < 0) mark(cell, false);
+    if (cell_head[cell] < 0) mark(i, false);
   }
   std::vector<double> last_collision;  // TC model: time of each particle's last pair collision
   EventCalendar calendar;

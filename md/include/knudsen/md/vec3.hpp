@@ -33,6 +33,26 @@ struct Vec3 {
   }
 };
 
+// Component Axis of v, chosen at compile time (no branch on the axis in hot code).
+template <int Axis>
+constexpr double& component(Vec3& v) {
+  if constexpr (Axis == 0)
+    return v.x;
+  else if constexpr (Axis == 1)
+    return v.y;
+  else
+    return v.z;
+}
+template <int Axis>
+constexpr double component(const Vec3& v) {
+  if constexpr (Axis == 0)
+    return v.x;
+  else if constexpr (Axis == 1)
+    return v.y;
+  else
+    return v.z;
+}
+
 constexpr Vec3 operator+(Vec3 a, const Vec3& b) {
   return a += b;
 }
