@@ -29,3 +29,4 @@ add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TA
                                ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_md COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_md.sh $<TARGET_FILE:knudsen>)
 set_tests_properties(cli_md PROPERTIES TIMEOUT 300)
+target_compile_definitions(test_md PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -115,6 +115,10 @@ std::string summary_json(const Scene& scene, const RunResults& r) {
   j["energy_balance_residual_max"] = optional(r.energy_balance_residual_max);
   j["energy_balance_residual_max_over_se"] = optional(r.energy_balance_residual_max_se);
   j["energy_balance_residual_rms_over_se"] = optional(r.energy_balance_residual_rms_se);
+  j["energy_balance_residual_interior_max_over_se"] =
+      optional(r.energy_balance_residual_interior_max_se);
+  j["energy_balance_residual_interior_rms_over_se"] =
+      optional(r.energy_balance_residual_interior_rms_se);
   j["tc_elastic_fraction"] = r.tc_elastic_fraction;
   j["events"] = r.events;
   j["cell_crossings"] = r.crossings;

@@ -299,7 +299,9 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
     c.name = "energy_balance_residual";
     c.value.assign(static_cast<std::size_t>(S), nan);
     c.error.assign(static_cast<std::size_t>(S), nan);
-    double largest = 0.0, largest_se = 0.0, sum_se2 = 0.0;
+    double largest = 0.0, largest_se = 0.0, sum_se2 = 0.0, inner_largest_se = 0.0,
+           inner_sum_se2 = 0.0;
+    std::size_t inner = 0;
     for (std::size_t k = 0; k < rows.size(); ++k) {
       double mean = 0.0;
       for (const auto& p : partial) mean += p[k];
@@ -313,12 +315,29 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
       largest = std::max(largest, std::abs(full[k]));
       largest_se = std::max(largest_se, std::abs(full[k]) / se);
       sum_se2 += (full[k] / se) * (full[k] / se);
+      if (!scene.walls || (k >= 2 && k + 2 < rows.size())) {
+        inner_largest_se = std::max(inner_largest_se, std::abs(full[k]) / se);
+        inner_sum_se2 += (full[k] / se) * (full[k] / se);
+        ++inner;
+      }
     }
     strips.columns.push_back(std::move(c));
     if (!rows.empty()) {
       out.energy_balance_residual_max = largest;
       out.energy_balance_residual_max_se = largest_se;
       out.energy_balance_residual_rms_se = std::sqrt(sum_se2 / static_cast<double>(rows.size()));
+    }
+    if (inner > 0) {
+      out.energy_balance_residual_interior_max_se = inner_largest_se;
+      out.energy_balance_residual_interior_rms_se =
+          std::sqrt(inner_sum_se2 / static_cast<double>(inner));
+      if (inner_largest_se > 5.0) {
+        out.warnings.push_back(
+            fmt::format("energy balance dq/dx = -gamma: a residual of {:.1f} standard errors away "
+                        "from the walls "
+                        "(not steady, or too few strips for the profiles' curvature)",
+                        inner_largest_se));
+      }
     }
   }
   return out;

@@ -115,3 +115,22 @@ TEST_CASE("scene: bad scenes are InputErrors that name the key") {
         std::string::npos);
   CHECK(error_of("[system]\nL_over_d = [20, 20, 20\n").find("bad.toml:") == 0);  // TOML syntax
 }
+
+TEST_CASE(
+    "scene: the paper's example scenes (examples/paper) parse with their captions' parameters") {
+  const std::string dir = std::string(KNUDSEN_SOURCE_DIR) + "/examples/paper/";
+  const Scene fig2 = read_scene(dir + "fig2.toml");
+  CHECK(fig2.N == 4094);
+  CHECK(fig2.restitution == 1.0);
+  CHECK(fig2.wall_temperature(fig2.x_high) == 2.0);
+  CHECK(fig2.collect == 100000.0);
+  const Scene fig8c = read_scene(dir + "fig8c.toml");
+  CHECK(fig8c.box.y == 50.0);
+  CHECK(fig8c.nu_bar == doctest::Approx(0.025).epsilon(1e-3));
+  for (const char* name : {"fig3", "fig4", "fig5", "fig6", "fig7", "fig8a"}) {
+    CHECK_NOTHROW(read_scene(dir + name + ".toml"));
+  }
+  CHECK(read_scene(dir + "fig4.toml").wall_temperature(read_scene(dir + "fig4.toml").x_high) ==
+        14.0);
+  CHECK(read_scene(dir + "fig7.toml").restitution == 0.9);
+}

@@ -65,6 +65,11 @@ struct RunResults {
   std::optional<double> energy_balance_residual_max;     // max |dq/dx + γ|
   std::optional<double> energy_balance_residual_max_se;  // max |dq/dx + γ| / its standard error
   std::optional<double> energy_balance_residual_rms_se;  // rms of (dq/dx + γ) / standard error
+  // The same without the two reported strips next to each wall, where the finite differences
+  // meet profiles that bend on the scale of the mean free path (the Knudsen layer) and their
+  // truncation error, not the balance, dominates.
+  std::optional<double> energy_balance_residual_interior_max_se;
+  std::optional<double> energy_balance_residual_interior_rms_se;
 
   StripProfiles strips;
   std::vector<SeriesRow> series;  // time in paper units, x_cm in units of L_x
