@@ -3,7 +3,8 @@ add_executable(knudsen
   main.cpp
   bvp_command.cpp
   flux_command.cpp
-  layer_command.cpp)
-target_link_libraries(knudsen PRIVATE knudsen::conduction knudsen::compare knudsen::theory
-                                      knudsen::common CLI11::CLI11 fmt::fmt
+  layer_command.cpp
+  md_command.cpp)
+target_link_libraries(knudsen PRIVATE knudsen::conduction knudsen::compare knudsen::md
+                                      knudsen::theory knudsen::common CLI11::CLI11 fmt::fmt
                                       nlohmann_json::nlohmann_json knudsen_warnings)

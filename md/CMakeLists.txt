@@ -1,2 +1,27 @@
-# md/: the event-driven molecular-dynamics engine and its strip measurements (paper Section 2).
-# Not yet built: see issue 4.
+# md/: the event-driven molecular-dynamics engine and its strip measurements (paper Section 2),
+# scenes (TOML), runs with checkpoints, and their output files (HDF5, CSV, JSON).
+# Wall laws register themselves from their own files; list new ones here.
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5-serial)
+
+knudsen_add_library(md
+  SOURCES
+    src/scene.cpp
+    src/state.cpp
+    src/event_calendar.cpp
+    src/engine.cpp
+    src/measurements.cpp
+    src/run.cpp
+    src/results.cpp
+    # files
+    src/output.cpp
+    src/run_file_hdf5.cpp
+    # wall laws
+    src/wall_law.cpp
+    src/thermal_wall.cpp
+    src/specular_wall.cpp
+  DEPENDS knudsen::common
+  PRIVATE_DEPENDS fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::HDF5)
+# The event loop's helpers are inline functions: keep them out of the dynamic symbol table so that
+# they are called (or inlined) directly, never through the PLT. sqrt need not set errno (it never
+# sees a negative argument); neither flag changes a single result.
+target_compile_options(knudsen_md PRIVATE -fvisibility-inlines-hidden -fno-math-errno)

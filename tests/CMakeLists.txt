@@ -19,6 +19,15 @@ target_compile_definitions(test_compare PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SO
 knudsen_add_test(test_bvp SOURCES bvp/test_scheme_and_mesh.cpp bvp/test_standard_problems.cpp
                  DEPENDS knudsen::bvp)
 knudsen_add_test(test_conduction SOURCES bvp/test_conduction.cpp DEPENDS knudsen::conduction)
+# md: unit tests, then the physics validations (each short; statistics chosen in each file)
+knudsen_add_test(test_md
+                 SOURCES md/test_scene.cpp md/test_calendar.cpp md/test_strips.cpp md/test_kinematics.cpp
+                         md/test_thermal_wall.cpp md/test_collision_rule.cpp md/test_output.cpp
+                         md/test_resume.cpp md/test_collapse.cpp
+                 DEPENDS knudsen::md PkgConfig::HDF5 nlohmann_json::nlohmann_json)
+knudsen_add_test(test_md_physics
+                 SOURCES md/test_elastic_box.cpp md/test_walls.cpp md/test_cooling.cpp
+                 DEPENDS knudsen::md knudsen::theory)
 
 # End-to-end: the knudsen executable on files, checked by a shell script.
 add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TARGET_FILE:knudsen>
@@ -26,3 +35,6 @@ add_test(NAME cli_flux COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_flux.sh $<TA
 add_test(NAME cli_layer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_layer.sh $<TARGET_FILE:knudsen>
                                 ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_bvp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bvp.sh $<TARGET_FILE:knudsen>)
+add_test(NAME cli_md COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_md.sh $<TARGET_FILE:knudsen>)
+set_tests_properties(cli_md PROPERTIES TIMEOUT 300)
+target_compile_definitions(test_md PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
