@@ -4,6 +4,8 @@ add_executable(knudsen
   bvp_command.cpp
   flux_command.cpp
   layer_command.cpp
+  layer_report.cpp
+  compare_command.cpp
   md_command.cpp)
 target_link_libraries(knudsen PRIVATE knudsen::conduction knudsen::compare knudsen::md
                                       knudsen::theory knudsen::common CLI11::CLI11 fmt::fmt

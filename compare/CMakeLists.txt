@@ -2,6 +2,14 @@
 # error, the Knudsen-layer thickness at each wall, and MD against the BVP.
 knudsen_add_library(compare
   SOURCES src/profile_flux.cpp src/knudsen_layer.cpp src/profile_source.cpp
-          src/reduced_domain.cpp
-  DEPENDS knudsen::theory knudsen::common
+          src/reduced_domain.cpp src/md_vs_bvp.cpp
+  DEPENDS knudsen::conduction knudsen::theory knudsen::common
   PRIVATE_DEPENDS fmt::fmt)
+
+# The figure script, embedded in the executable so that `knudsen compare` works wherever it is
+# copied (it needs /usr/bin/python3 with matplotlib at run time, from Debian's python3-matplotlib).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/plot_report.py KNUDSEN_PLOT_REPORT_PY)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/plot_report.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/knudsen/compare/plot_report.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plot_report.py)
+target_include_directories(knudsen_compare PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -38,3 +38,5 @@ add_test(NAME cli_bvp COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bvp.sh $<TARG
 add_test(NAME cli_md COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_md.sh $<TARGET_FILE:knudsen>)
 set_tests_properties(cli_md PROPERTIES TIMEOUT 300)
 target_compile_definitions(test_md PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME cli_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare.sh
+                                  $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})

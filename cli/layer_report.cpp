@@ -1,0 +1,98 @@
+// Reports of the Knudsen-layer analysis: JSON for scripts and a table for people.
+
+#include "layer_report.hpp"
+
+#include <fmt/format.h>
+
+namespace knudsen::cli {
+
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+// "<name>", "<name>_uncertainty", "<name>_lambda", "<name>_note" for one detected edge.
+void add_edge(nlohmann::json& j, const std::string& name, const compare::Edge& edge,
+              const std::optional<double>& mean_free_paths) {
+  j[name] = optional_number(edge.distance);
+  j[name + "_uncertainty"] = edge.distance ? nlohmann::json(edge.uncertainty) : nullptr;
+  j[name + "_lambda"] = optional_number(mean_free_paths);
+  j[name + "_note"] = edge.note;
+}
+
+nlohmann::json wall_json(const compare::WallLayers& wall) {
+  nlohmann::json j;
+  add_edge(j, "error_edge", wall.error_edge, wall.error_edge_mean_free_paths);
+  add_edge(j, "dTdx_edge", wall.dTdx_edge, wall.dTdx_edge_mean_free_paths);
+  j["rule_2_5"] = optional_number(wall.rule_2_5);
+  j["rule_5_0"] = optional_number(wall.rule_5_0);
+  j["lambda_wall"] = optional_number(wall.lambda_wall);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json layer_report_json(const compare::LayerReport& report) {
+  nlohmann::json j;
+  j["convention"] = compare::mean_free_path_convention;
+  j["theory"] = report.theory;
+  j["walls"]["cold"] = wall_json(report.cold);
+  j["walls"]["hot"] = wall_json(report.hot);
+  j["layer_share"] = optional_number(report.layer_share);
+  j["layer_share_method"] = report.layer_share_method;
+  j["interior_error_percent"] = optional_number(report.interior_error_percent);
+  if (!report.error_failure.empty()) j["error_edge_failure"] = report.error_failure;
+  return j;
+}
+
+namespace {
+
+std::string cell(const std::optional<double>& value, const char* format = "{:.4f}") {
+  return value ? fmt::format(fmt::runtime(format), *value) : std::string("—");
+}
+
+}  // namespace
+
+void print_layer_table(std::ostream& out, const compare::LayerReport& report, double e,
+                       double L_over_d, const std::string& g0, double threshold) {
+  out << fmt::format("theory {}, e = {}, L/d = {}, g0 {}; {}\n", report.theory, e, L_over_d, g0,
+                     compare::mean_free_path_convention);
+  if (report.interior_error_percent) {
+    out << fmt::format(
+        "interior heat-flux error {:+.2f}%; the layer is where it departs by more than {} "
+        "percentage points\n",
+        *report.interior_error_percent, threshold);
+  }
+  out << fmt::format("{:<5} {:<24} {:>12} {:>9} {:>10}  {}\n", "wall", "method", "from wall, L",
+                     "± (1 sd)", "l/lambda", "note");
+  const compare::WallLayers* walls[2] = {&report.cold, &report.hot};
+  const char* names[2] = {"cold", "hot"};
+  for (int w = 0; w < 2; ++w) {
+    const auto& wall = *walls[w];
+    const auto edge_row = [&](const char* method, const compare::Edge& edge,
+                              const std::optional<double>& lambdas) {
+      out << fmt::format("{:<5} {:<24} {:>12} {:>9} {:>10}  {}\n", names[w], method,
+                         cell(edge.distance),
+                         edge.distance ? fmt::format("{:.4f}", edge.uncertainty) : "—",
+                         cell(lambdas, "{:.2f}"), edge.note);
+    };
+    edge_row("heat-flux error edge", wall.error_edge, wall.error_edge_mean_free_paths);
+    out << fmt::format("{:<5} {:<24} {:>12} {:>9} {:>10}  {}\n", names[w], "(l/lambda)_wall = 2.5",
+                       cell(wall.rule_2_5), "—", wall.rule_2_5 ? "2.50" : "—",
+                       wall.lambda_wall ? fmt::format("lambda_wall = {:.4f}", *wall.lambda_wall)
+                                        : "beyond the profile");
+    out << fmt::format("{:<5} {:<24} {:>12} {:>9} {:>10}  {}\n", names[w], "(l/lambda)_wall = 5.0",
+                       cell(wall.rule_5_0), "—", wall.rule_5_0 ? "5.00" : "—",
+                       wall.rule_5_0 ? "" : "beyond the profile");
+    edge_row("dT/dx edge", wall.dTdx_edge, wall.dTdx_edge_mean_free_paths);
+  }
+  if (report.layer_share) {
+    out << fmt::format("the two layers cover {:.3f} of the domain (from the {})\n",
+                       *report.layer_share,
+                       report.layer_share_method == "error_edge" ? "heat-flux error edges"
+                                                                 : "2.5 lambda_wall rule");
+  }
+}
+
+}  // namespace knudsen::cli
