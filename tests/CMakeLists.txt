@@ -40,3 +40,5 @@ set_tests_properties(cli_md PROPERTIES TIMEOUT 300)
 target_compile_definitions(test_md PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare.sh
                                   $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})
+add_test(NAME examples_reproduce COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_reproduce.sh
+                                         $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})

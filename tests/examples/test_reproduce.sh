@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# examples/paper/reproduce.py end to end on one figure at a tiny length: every output is produced
+# and sane (finite numbers, the right columns, layers inside the domain).
+source "$(dirname "$0")/../cli/common.sh" "$@"
+
+"$py" "$source_dir/examples/paper/reproduce.py" --knudsen "$knudsen" --figures fig7 \
+  --collect 100 --equilibrate 100 --jobs 1 --out "$work/runs" --docs "$work/docs" \
+  > "$work/log.txt" 2>&1 || fail "reproduce.py failed: $(tail -5 "$work/log.txt")"
+for f in paper-reproduction.md paper/default/results.json paper/default/fig7-profiles.png \
+         paper/default/fig7-bvp.png; do
+  [ -s "$work/docs/$f" ] || fail "missing $f"
+done
+head -c 8 "$work/docs/paper/default/fig7-profiles.png" | od -An -c | grep -q "P   N   G" || fail "not a PNG"
+for f in run.h5 profiles.csv md.json report/profiles.csv report/summary.json; do
+  [ -s "$work/runs/default/fig7/$f" ] || fail "missing run output $f"
+done
+header=$(grep -v '^#' "$work/runs/default/fig7/profiles.csv" | head -1)
+[ "$header" = "x,nu,T,q,q_kin,q_coll,gamma,nu_se,T_se,q_se,q_kin_se,q_coll_se,gamma_se" ] \
+  || fail "profile header is '$header'"
+"$py" - "$work/docs/paper/default/results.json" <<'PY' || fail "results not sane"
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+assert r["failures"] == [], r["failures"]
+(fig,) = r["figures"]
+assert fig["name"] == "fig7" and fig["collect"] == 100
+md = fig["md"]
+assert md["N"] == 4094 and md["collisions_per_particle"] >= 200, md["collisions_per_particle"]
+for name, t in fig["layer"]["theories"].items():
+    for wall in ("cold", "hot"):
+        w = t["walls"][wall]
+        for key in ("rule_2_5", "rule_5_0", "error_edge", "dTdx_edge"):
+            v = w[key]
+            assert v is None or (math.isfinite(v) and 0 < v < 1), (name, wall, key, v)
+for name, c in fig["compare"]["results"].items():
+    b = c["bvp"]
+    for key in ("nu_max_error_percent", "T_max_error_percent"):
+        assert math.isfinite(b[key]) and b[key] >= 0, (name, key, b[key])
+PY
+grep -q "### fig7: e = 0.9" "$work/docs/paper-reproduction.md" || fail "report lacks the fig7 section"
+finish "reproduce.py"
