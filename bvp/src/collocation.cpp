@@ -244,6 +244,10 @@ bool Collocation::solve_stages(int i, std::span<const double> u) {
 }
 
 bool Collocation::residual(std::span<const double> u, std::span<double> F) {
+  if (same_as_last(u)) {  // Newton often asks again at the point it just evaluated
+    std::copy(last_F_.begin(), last_F_.end(), F.begin());
+    return true;
+  }
   last_valid_ = false;
   if (!all_finite(u) || !evaluate_nodes(u)) return false;
   for (int i = 0; i < N_; ++i) {
@@ -266,6 +270,7 @@ bool Collocation::residual(std::span<const double> u, std::span<double> F) {
   problem_->right_boundary(u.subspan(N_ * n, n), F.subspan(k_ + N_ * n, n - k_));
   if (!all_finite(F)) return false;
   last_u_.assign(u.begin(), u.end());
+  last_F_.assign(F.begin(), F.end());
   last_valid_ = true;
   return true;
 }
@@ -360,9 +365,9 @@ bool Collocation::jacobian(std::span<const double> u, const BandView& J) {
 }
 
 void Collocation::residual_weights(std::span<const double> u, std::span<double> weights) {
-  if (!same_as_last(u)) {
-    std::vector<double> scratch(size());
-    if (!residual(u, scratch)) {
+  if (!same_as_last(u)) {  // the slopes at the nodes are all it takes
+    last_valid_ = false;
+    if (!all_finite(u) || !evaluate_nodes(u)) {
       std::fill(weights.begin(), weights.end(), 1.0);
       return;
     }

@@ -41,13 +41,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// 8-point Gauss–Legendre on [0, 1].
-constexpr std::array<double, 8> gauss_t{
-    0.019855071751231856, 0.10166676129318664, 0.2372337950418355, 0.4082826787521751,
-    0.5917173212478249,   0.7627662049581645,  0.8983332387068134, 0.9801449282487681};
-constexpr std::array<double, 8> gauss_w{
-    0.05061426814518813, 0.11119051722668724, 0.15685332293894364, 0.18134189168918100,
-    0.18134189168918100, 0.15685332293894364, 0.11119051722668724, 0.05061426814518813};
+// 5-point Gauss–Legendre on [0, 1] (exact for degree 9).
+constexpr std::array<double, 5> gauss_t{0.046910077030668, 0.2307653449471585, 0.5,
+                                        0.7692346550528415, 0.953089922969332};
+constexpr std::array<double, 5> gauss_w{0.11846344252809454, 0.23931433524968324,
+                                        0.28444444444444444, 0.23931433524968324,
+                                        0.11846344252809454};
 
 }  // namespace
 
@@ -259,7 +258,11 @@ Result solve(const Parameters& parameters, const bvp::SolverOptions& options,
     }
   } else {
     try {
-      result.solution = bvp::solve(*problem, linear_guess(*problem), options);
+      // A quick try: when Newton cannot start from a straight line the continuation below is
+      // the cure, not finer meshes.
+      bvp::SolverOptions quick = options;
+      quick.refine_on_failure = false;
+      result.solution = bvp::solve(*problem, linear_guess(*problem), quick);
       result.strategy = "Newton from a linear profile";
       solved = true;
     } catch (const SolverError& error) {

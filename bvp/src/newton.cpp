@@ -341,13 +341,10 @@ NewtonReport Newton::solve(NonlinearSystem& system, std::vector<double>& u,
           correction(F, dx);
           report.correction = weighted_max(dx, u);
           if (report.correction <= options.tolerance) {
-            for (std::size_t i = 0; i < N; ++i) u[i] += dx[i];
-            if (system.residual(u, F)) {
-              report.converged = true;
-              report.method = "kinsol";
-              return report;
-            }
-            for (std::size_t i = 0; i < N; ++i) u[i] -= dx[i];
+            // Within tolerance: keep KINSOL's iterate, whose residual the system holds.
+            report.converged = true;
+            report.method = "kinsol";
+            return report;
           }
         }
       }

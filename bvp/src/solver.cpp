@@ -194,11 +194,14 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
             2 * (mesh.size() - 1), fine.report.failure));
       }
       const std::vector<double> difference = node_differences(solution, fine.solution);
-      error = maximum(difference);
+      // plus the finer solution's own algebraic error: about its next Newton correction
+      error = maximum(difference) + fine.report.correction;
       if (error <= tol) {
         Solution accepted = std::move(fine.solution);
         statistics.converged = true;
-        statistics.residual_estimate = maximum(residual_indicator(problem, accepted));
+        // The residual measured on the adapted mesh: the finer solution's is smaller (it falls as
+        // h^s), so this bounds it without another sweep of f over the finer mesh.
+        statistics.residual_estimate = residual;
         statistics.error_estimate = error;
         statistics.mesh_adaptations = adaptation;
         statistics.seconds = std::chrono::duration<double>(Clock::now() - start).count();

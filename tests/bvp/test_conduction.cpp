@@ -50,7 +50,7 @@ void verify(const conduction::Result& result, double tol) {
   CHECK(s.converged);
   CHECK(s.error_estimate <= tol);
   CHECK(s.residual_estimate <= tol);
-  // eq 23 and eq 18 by 8-point Gauss quadrature of the interpolant
+  // eq 23 and eq 18 by 5-point Gauss quadrature of the interpolant
   CHECK(std::abs(result.checks.mass_defect) <= tol);
   CHECK(std::abs(result.checks.energy_defect) <= tol);
   // CVODES from every node to the next

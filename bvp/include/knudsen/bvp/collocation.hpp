@@ -64,7 +64,7 @@ class Collocation final : public NonlinearSystem {
   int n_, k_, s_, m_, N_;  // components, left conditions, stages, interior stages, intervals
 
   // At the nodal values of the last successful residual() call:
-  std::vector<double> last_u_;
+  std::vector<double> last_u_, last_F_;
   bool last_valid_ = false;
   std::vector<double> node_f_, node_J_;              // (N + 1) × n and (N + 1) × n × n
   std::vector<double> stage_y_, stage_f_, stage_J_;  // N × m × n (× n)

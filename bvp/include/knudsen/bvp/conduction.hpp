@@ -95,7 +95,7 @@ struct State {
 };
 
 // What the checks found in a solution (computed independently of the collocation equations, by
-// 8-point Gauss quadrature of the interpolant on every mesh interval).
+// 5-point Gauss quadrature of the interpolant on every mesh interval).
 struct Checks {
   double mass_defect = 0.0;  // ∫ν dx − ν̄ (eq 23; L = 1)
   double energy_defect = 0.0;  // (∫γ dx − (q(0) − q(1))) / max(|q(0)|, |q(1)|, ∫γ dx)  (eq 18)

@@ -22,8 +22,8 @@
 namespace knudsen::bvp {
 
 struct NewtonOptions {
-  // Converged when the last Newton correction Δu satisfies max_i |Δu_i| / (1 + |u_i|) ≤ tolerance
-  // (the correction is then applied: the remaining error is of the order of its square).
+  // Converged when the next Newton correction Δu satisfies max_i |Δu_i| / (1 + |u_i|) ≤ tolerance
+  // (the iterate's error is then about that correction).
   double tolerance = 1e-10;
   // When full Newton steps stop contracting (round-off level) with a correction at most this, the
   // iterate is accepted as converged; 0 never.

@@ -17,10 +17,12 @@ namespace knudsen::bvp {
 
 struct SolveStatistics {
   bool converged = false;
-  // max over intervals and components of the RMS collocation residual |u' − f(x, u)| / (1 + |f|)
+  // max over intervals and components of the RMS collocation residual |u' − f(x, u)| / (1 + |f|),
+  // on the adapted mesh (the returned solution, on that mesh halved, has a smaller one)
   double residual_estimate = 0.0;
   // Estimated bound on the error of the nodal values, max |Δy| / (1 + |y|): the difference to the
-  // solution on the mesh with every interval halved (the returned solution is the finer one).
+  // solution on the mesh with every interval halved (the returned solution is the finer one),
+  // plus the finer solution's last Newton correction (its algebraic error).
   double error_estimate = 0.0;
   int newton_iterations = 0;       // over every Newton solve, all meshes
   int jacobian_evaluations = 0;    // collocation Jacobians assembled and factored

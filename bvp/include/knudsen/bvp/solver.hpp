@@ -12,8 +12,10 @@
 //   3. Error control: solve again on the mesh with every interval halved, from the interpolant.
 //      The difference at the coarse nodes, max |y_h − y_{h/2}| / (1 + |y|), bounds the error of the
 //      finer solution whenever halving the mesh at least halves the error (for a scheme of order
-//      p it divides it by 2^p asymptotically). It must be ≤ tol; otherwise re-mesh on it (order p,
-//      refinement only) and go to 1. The finer solution is returned, with both estimates.
+//      p it divides it by 2^p asymptotically); the finer solution's last Newton correction is
+//      added. It must be ≤ tol; otherwise the residual target is tightened by the ratio (the nodal
+//      error is global, made where the residual is) and go to 1. The finer solution is returned,
+//      with both estimates.
 //
 // Every failure is a SolverError that says where it stopped: the residual or error reached, the
 // mesh size, and Newton's reason.
