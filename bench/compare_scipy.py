@@ -1,0 +1,265 @@
+#!/usr/bin/python3
+"""knudsen's BVP solver against scipy.integrate.solve_bvp, side by side, on the same problem.
+
+Both solve the conduction problem of paper Section 3.2 in the same variables (ln T, z, q, nu_cum)
+with the same right-hand side and Jacobian: scipy calls knudsen's closures through
+bench/conduction_capi.cpp, so the comparison is of the solvers, not of the physics code (and
+scipy gets knudsen's fast f for free). Both start from the same linear profile on the same
+11-node mesh and are asked for the same tolerance: for scipy the RMS collocation residual
+|y' - f| / (1 + |f|) per interval, for knudsen that and its error estimate.
+
+Accuracy is measured the same way for both: the largest relative error of T and nu over 2001
+uniform points against a reference solution (knudsen at tol 1e-11, order 8; bench_bvp computes
+knudsen's own errors against the same reference). Times are medians of repeated runs on this
+machine; knudsen's come from bench_bvp (Google Benchmark), scipy's from time.perf_counter.
+
+    /usr/bin/python3 bench/compare_scipy.py --build build --repetitions 7
+
+writes docs/bvp-benchmark.md (the table) and docs/bvp-accuracy-vs-time.png (the plot).
+"""
+
+import argparse
+import ctypes
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+from scipy.integrate import solve_bvp
+
+CASES = [  # name, theory, nu_bar, e, ratio, L/d  (as in bench/bvp_benchmark.cpp)
+    ("fig8a/garzo-dufty", "garzo-dufty", 0.15, 0.99, 1.0, 35.0),
+    ("fig8a/jenkins", "jenkins", 0.15, 0.99, 1.0, 35.0),
+    ("fig8c/garzo-dufty", "garzo-dufty", 0.025, 0.99, 1.0, 35.0),
+    ("fig8c/jenkins", "jenkins", 0.025, 0.99, 1.0, 35.0),
+    ("hard-e0.5/garzo-dufty", "garzo-dufty", 0.1, 0.5, 2.0, 35.0),
+    ("hard-ratio100/garzo-dufty", "garzo-dufty", 0.1, 0.9, 100.0, 35.0),
+]
+TOLERANCES = [1e-3, 1e-6, 1e-9]
+ORDERS = [4, 6, 8]
+SAMPLES = 2001
+
+
+class Conduction:
+    """The conduction problem through the C interface."""
+
+    def __init__(self, library, theory, nu_bar, e, ratio, L_over_d):
+        self.lib = library
+        self.handle = library.knudsen_conduction_create(
+            theory.encode(), nu_bar, e, ratio, L_over_d, b"carnahan-starling")
+        if not self.handle:
+            raise ValueError("invalid parameters")
+        self.nu_bar, self.ratio = nu_bar, ratio
+
+    def fun(self, x, y):
+        x = np.ascontiguousarray(x, dtype=float)
+        y = np.ascontiguousarray(y, dtype=float)
+        f = np.empty_like(y)
+        self.lib.knudsen_conduction_rhs(self.handle, x.size, x.ctypes.data, y.ctypes.data,
+                                        f.ctypes.data)
+        return f
+
+    def fun_jac(self, x, y):
+        x = np.ascontiguousarray(x, dtype=float)
+        y = np.ascontiguousarray(y, dtype=float)
+        J = np.empty((4, 4, x.size))
+        self.lib.knudsen_conduction_jacobian(self.handle, x.size, x.ctypes.data, y.ctypes.data,
+                                             J.ctypes.data)
+        return J
+
+    def bc(self, ya, yb):  # eqs 25-28
+        return np.array([ya[0], ya[3], yb[0] - math.log(self.ratio), yb[3] - self.nu_bar])
+
+    def bc_jac(self, ya, yb):
+        dya = np.zeros((4, 4))
+        dyb = np.zeros((4, 4))
+        dya[0, 0] = dya[1, 3] = dyb[2, 0] = dyb[3, 3] = 1.0
+        return dya, dyb
+
+    def linear_guess(self, x):
+        """knudsen's own first guess (conduction_solve.cpp): linear ln T, uniform nu, Fourier q."""
+        z = self.lib.knudsen_conduction_z(self.handle, self.nu_bar)
+        T_mean = 0.5 * (1.0 + self.ratio)
+        slope = self.fun(np.array([0.5]), np.array([[math.log(T_mean)], [z], [1.0], [0.0]]))[0, 0]
+        q = (1.0 / (slope * T_mean)) * (self.ratio - 1.0)  # -K_eff (T_H - T_C)
+        return np.vstack([x * math.log(self.ratio), np.full_like(x, z), np.full_like(x, q),
+                          self.nu_bar * x])
+
+    def physical(self, y):
+        nu = np.array([self.lib.knudsen_conduction_nu(self.handle, z) for z in y[1]])
+        return np.exp(y[0]), nu
+
+
+def load_library(build):
+    library = ctypes.CDLL(os.path.join(build, "bench", "libknudsen_conduction_capi.so"))
+    library.knudsen_conduction_create.restype = ctypes.c_void_p
+    library.knudsen_conduction_create.argtypes = [ctypes.c_char_p] + [ctypes.c_double] * 4 + [
+        ctypes.c_char_p]
+    for name in ("knudsen_conduction_rhs", "knudsen_conduction_jacobian"):
+        getattr(library, name).argtypes = [ctypes.c_void_p, ctypes.c_int] + [ctypes.c_void_p] * 3
+    for name in ("knudsen_conduction_nu", "knudsen_conduction_z"):
+        getattr(library, name).restype = ctypes.c_double
+        getattr(library, name).argtypes = [ctypes.c_void_p, ctypes.c_double]
+    return library
+
+
+def reference(build, case, work):
+    """T and nu at SAMPLES uniform points: knudsen at tol 1e-11, order 8."""
+    name, theory, nu_bar, e, ratio, L = case
+    path = os.path.join(work, name.replace("/", "-") + "-reference.csv")
+    subprocess.run([os.path.join(build, "cli", "knudsen"), "bvp", "--theory", theory,
+                    "--nu-bar", str(nu_bar), "--e", str(e), "--ratio", str(ratio),
+                    "--L-over-d", str(L), "--tol", "1e-11", "--order", "8",
+                    "--points", str(SAMPLES), "-o", path],
+                   check=True, stderr=subprocess.DEVNULL)
+    with open(path) as table:
+        lines = [line for line in table if not line.startswith("#")]
+    header = lines[0].strip().split(",")
+    data = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
+    return data[:, header.index("T")], data[:, header.index("nu")]
+
+
+def run_scipy(problem, tol, exact, repetitions):
+    x0 = np.linspace(0.0, 1.0, 11)
+    y0 = problem.linear_guess(x0)
+    times, result = [], None
+    for _ in range(repetitions):
+        start = time.perf_counter()
+        result = solve_bvp(problem.fun, problem.bc, x0, y0, fun_jac=problem.fun_jac,
+                           bc_jac=problem.bc_jac, tol=tol, max_nodes=1_000_000)
+        times.append(time.perf_counter() - start)
+        if not result.success:
+            break
+    row = {"time_us": 1e6 * statistics.median(times), "ok": bool(result.success),
+           "nodes": int(result.x.size), "message": result.message}
+    if result.success:
+        T, nu = problem.physical(result.sol(np.linspace(0.0, 1.0, SAMPLES)))
+        row["error"] = float(max(np.max(np.abs(T - exact[0]) / exact[0]),
+                                 np.max(np.abs(nu - exact[1]) / exact[1])))
+    return row
+
+
+def run_knudsen(build, repetitions):
+    out = subprocess.run([os.path.join(build, "bench", "bench_bvp"), "--benchmark_format=json",
+                          f"--benchmark_repetitions={repetitions}",
+                          "--benchmark_report_aggregates_only=true"],
+                         check=True, capture_output=True, text=True).stdout
+    rows = {}
+    for benchmark in json.loads(out)["benchmarks"]:
+        if benchmark.get("aggregate_name") != "median":
+            continue
+        name, order, tol = benchmark["run_name"].rsplit("/", 2)
+        assert benchmark["time_unit"] == "us"
+        rows[(name, int(order[len("order"):]), float(tol[len("tol"):]))] = {
+            "time_us": benchmark["real_time"], "ok": benchmark["ok"] > 0.5,
+            "nodes": int(benchmark.get("nodes", 0)), "error": benchmark.get("error")}
+    return rows
+
+
+def format_time(us):
+    return f"{us / 1000:.2f} ms" if us >= 1000 else f"{us:.0f} µs"
+
+
+def write_table(path, knudsen, scipy, command):
+    lines = [
+        "# knudsen bvp against scipy.integrate.solve_bvp",
+        "",
+        "Generated by `" + command + "` (medians of repeated runs on this machine; 2 cores "
+        "shared with other work). Same problem, variables, Jacobian, first guess and initial mesh "
+        "for both (see the script's docstring). *error*: the largest relative error of T and ν "
+        "over 2001 points against knudsen at tol 1e-11, order 8. *speed-up*: scipy's time over "
+        "knudsen's (order 6) at the same tolerance.",
+        "",
+        "| case | tol | knudsen order 4 | knudsen order 6 | knudsen order 8 | scipy solve_bvp | "
+        "speed-up |",
+        "|---|---|---|---|---|---|---|",
+    ]
+
+    def cell(row):
+        if row is None or not row["ok"]:
+            return "failed" + (f" ({row['message']})" if row and "message" in row else "")
+        return f"{format_time(row['time_us'])}, err {row['error']:.1e}, {row['nodes']} nodes"
+
+    for case in CASES:
+        for tol in TOLERANCES:
+            ours = [knudsen.get((case[0], order, tol)) for order in ORDERS]
+            theirs = scipy.get((case[0], tol))
+            speedup = "—"
+            if theirs and theirs["ok"] and ours[1] and ours[1]["ok"]:
+                speedup = f"{theirs['time_us'] / ours[1]['time_us']:.0f}×"
+            lines.append(f"| {case[0]} | {tol:.0e} | " + " | ".join(cell(r) for r in ours) +
+                         f" | {cell(theirs)} | {speedup} |")
+    lines.append("")
+    with open(path, "w") as out:
+        out.write("\n".join(lines))
+
+
+def plot(path, knudsen, scipy):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    figure, axes = plt.subplots(2, 3, figsize=(15, 9), sharex=False)
+    styles = {4: ("o-", "tab:blue"), 6: ("s-", "tab:green"), 8: ("^-", "tab:purple")}
+    for axis, case in zip(axes.flat, CASES):
+        for order in ORDERS:
+            points = [knudsen[(case[0], order, tol)] for tol in TOLERANCES
+                      if knudsen.get((case[0], order, tol), {}).get("ok")]
+            marker, colour = styles[order]
+            axis.loglog([p["time_us"] / 1000 for p in points],
+                        [max(p["error"], 1e-16) for p in points], marker, color=colour,
+                        label=f"knudsen order {order}")
+        points = [scipy[(case[0], tol)] for tol in TOLERANCES
+                  if scipy.get((case[0], tol), {}).get("ok")]
+        if points:
+            axis.loglog([p["time_us"] / 1000 for p in points],
+                        [max(p["error"], 1e-16) for p in points], "D--", color="tab:red",
+                        label="scipy solve_bvp (order 4)")
+        else:
+            axis.text(0.5, 0.5, "scipy solve_bvp failed\nat every tolerance",
+                      transform=axis.transAxes, ha="center", color="tab:red")
+        axis.set_title(case[0])
+        axis.set_xlabel("wall time per solve [ms]")
+        axis.set_ylabel("max relative error of T, ν")
+        axis.grid(True, which="both", alpha=0.3)
+        axis.legend(fontsize=8)
+    figure.suptitle("Conduction problem (paper Sec. 3.2): accuracy against time at tol 1e-3, 1e-6, "
+                    "1e-9 (median of repeated runs)")
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--build", default="build")
+    parser.add_argument("--docs", default="docs")
+    parser.add_argument("--repetitions", type=int, default=7)
+    args = parser.parse_args()
+    command = "/usr/bin/python3 bench/compare_scipy.py " + " ".join(sys.argv[1:])
+    library = load_library(args.build)
+    work = os.path.join(args.build, "bench", "compare-scipy")
+    os.makedirs(work, exist_ok=True)
+
+    knudsen = run_knudsen(args.build, args.repetitions)
+    scipy = {}
+    for case in CASES:
+        exact = reference(args.build, case, work)
+        problem = Conduction(library, *case[1:])
+        for tol in TOLERANCES:
+            row = run_scipy(problem, tol, exact, args.repetitions)
+            scipy[(case[0], tol)] = row
+            print(f"scipy {case[0]} tol {tol:.0e}: {row}", file=sys.stderr)
+
+    os.makedirs(args.docs, exist_ok=True)
+    write_table(os.path.join(args.docs, "bvp-benchmark.md"), knudsen, scipy, command)
+    plot(os.path.join(args.docs, "bvp-accuracy-vs-time.png"), knudsen, scipy)
+    with open(os.path.join(work, "results.json"), "w") as out:
+        json.dump({"knudsen": {"/".join(map(str, k)): v for k, v in knudsen.items()},
+                   "scipy": {"/".join(map(str, k)): v for k, v in scipy.items()}}, out, indent=1)
+
+
+if __name__ == "__main__":
+    main()
