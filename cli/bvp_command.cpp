@@ -10,6 +10,7 @@
 
 #include "command.hpp"
 #include "knudsen/bvp/conduction.hpp"
+#include "knudsen/bvp/shooting.hpp"
 #include "knudsen/common/atomic_file.hpp"
 #include "knudsen/common/csv.hpp"
 #include "knudsen/common/error.hpp"
@@ -25,6 +26,7 @@ struct BvpOptions {
   double tol = 1e-6;
   int order = 6;
   int points = 0;
+  bool verify = false;
   std::string output;
   std::string sweep;
   std::string command_line;
@@ -163,12 +165,13 @@ void print_summary(const conduction::Result& result) {
       "  wall time          {:.3f} ms\n"
       "  q(0) = {:.10g}, q(L) = {:.10g}\n"
       "  int nu dx / L - nu-bar = {:.2e};  energy balance (int gamma dx - (q(0) - q(L))) / "
-      "scale = {:.2e}\n",
+      "scale = {:.2e}\n"
+      "  max nu {:.10g} at x = {:.4f};  min T {:.4g} at x = {:.4f}\n",
       result.strategy, conduction::describe(result.parameters), result.solution.mesh().size(),
       s.error_estimate, s.residual_estimate, s.newton_iterations, s.jacobian_evaluations,
       s.continuation_steps, 1e3 * s.seconds, left.q, right.q, result.checks.mass_defect,
-      result.checks.energy_defect);
-  for (const auto& warning : result.warnings) std::cerr << "knudsen bvp: " << warning << '\n';
+      result.checks.energy_defect, result.checks.max_nu, result.checks.x_max_nu,
+      result.checks.min_T, result.checks.x_min_T);
 }
 
 void run_single(const BvpOptions& options) {
@@ -179,6 +182,18 @@ void run_single(const BvpOptions& options) {
   const Table table = profile_table(result, options);
   write_table(table, options.output);
   print_summary(result);
+  if (options.verify) {
+    const bvp::ShootingCheck shooting =
+        bvp::shooting_check(conduction::ConductionProblem(parameters), result.solution);
+    std::cerr << fmt::format(
+        "  shooting check (CVODES from every mesh node to the next): summed mismatch {:.2e}, "
+        "largest {:.2e} at x = {:.4f}{}\n",
+        shooting.sum_mismatch, shooting.max_mismatch, shooting.worst_x,
+        shooting.failed_intervals
+            ? fmt::format(", CVODES failed on {} intervals", shooting.failed_intervals)
+            : "");
+  }
+  for (const auto& warning : result.warnings) std::cerr << "knudsen bvp: " << warning << '\n';
 }
 
 void run_sweep(const BvpOptions& options) {
@@ -280,6 +295,9 @@ const bool registered = register_command(
        app.add_option("--points", options->points,
                       "Write N uniform points from x = 0 to 1 (the collocation polynomial) "
                       "instead of the mesh nodes");
+       app.add_flag("--verify", options->verify,
+                    "Also check the profile by shooting: CVODES from every mesh node to the next "
+                    "(printed with the summary)");
        app.add_option("--g0", options->g0,
                       "Radial distribution at contact: carnahan-starling, lun-savage, torquato")
            ->capture_default_str();
