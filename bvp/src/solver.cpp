@@ -153,6 +153,19 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
   }
 
   double residual = INFINITY, error = INFINITY;
+  // The residual reported is the adapted mesh's: a finer solution's is smaller (it falls as h^s),
+  // so it bounds it without another sweep of f over the finer mesh.
+  const auto accept = [&](Solution accepted, double error_estimate, int adaptations,
+                          std::vector<double> adapted_mesh) {
+    statistics.converged = true;
+    statistics.residual_estimate = residual;
+    statistics.error_estimate = error_estimate;
+    statistics.mesh_adaptations = adaptations;
+    statistics.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    accepted.statistics = statistics;
+    accepted.adapted_mesh = std::move(adapted_mesh);
+    return accepted;
+  };
   int coarsenings = 0;
   constexpr int max_coarsenings = 4;
   for (int adaptation = 0;; ++adaptation) {
@@ -175,14 +188,7 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
       last_indicator.assign(indicator.size(), 0.0);
       ++coarsenings;
     } else if (!options.estimate_error) {
-      Solution accepted = solution;
-      statistics.converged = true;
-      statistics.residual_estimate = residual;
-      statistics.error_estimate = NAN;
-      statistics.mesh_adaptations = adaptation;
-      statistics.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-      accepted.statistics = statistics;
-      return accepted;
+      return accept(Solution(solution), NAN, adaptation, {});
     } else {  // 3. error control on the halved mesh
       const Guess from_coarse = guess_from(solution);
       MeshSolve fine = solve_mesh(problem, scheme, halved(mesh), from_coarse.values, newton,
@@ -196,19 +202,7 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
       const std::vector<double> difference = node_differences(solution, fine.solution);
       // plus the finer solution's own algebraic error: about its next Newton correction
       error = maximum(difference) + fine.report.correction;
-      if (error <= tol) {
-        Solution accepted = std::move(fine.solution);
-        statistics.converged = true;
-        // The residual measured on the adapted mesh: the finer solution's is smaller (it falls as
-        // h^s), so this bounds it without another sweep of f over the finer mesh.
-        statistics.residual_estimate = residual;
-        statistics.error_estimate = error;
-        statistics.mesh_adaptations = adaptation;
-        statistics.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-        accepted.statistics = statistics;
-        accepted.adapted_mesh = mesh;
-        return accepted;
-      }
+      if (error <= tol) return accept(std::move(fine.solution), error, adaptation, mesh);
       // The nodal error is global: it is made where the residual is large and carried along, so
       // it is not reduced by refining where it shows. Tighten the residual target by the factor
       // the error misses the tolerance by — to the power s/p, the residual falling as h^s and the
