@@ -4,7 +4,7 @@
 Both solve the conduction problem of paper Section 3.2 in the same variables (ln T, z, q, nu_cum)
 with the same right-hand side and Jacobian: scipy calls knudsen's closures through
 bench/conduction_capi.cpp, so the comparison is of the solvers, not of the physics code (and
-scipy gets knudsen's fast f for free). Both start from the same linear profile on the same
+scipy gets knudsen's fast f for free). Both start from the same first guess on the same
 11-node mesh and are asked for the same tolerance: for scipy the RMS collocation residual
 |y' - f| / (1 + |f|) per interval, for knudsen that and its error estimate.
 
@@ -84,14 +84,22 @@ class Conduction:
         dya[0, 0] = dya[1, 3] = dyb[2, 0] = dyb[3, 3] = 1.0
         return dya, dyb
 
-    def linear_guess(self, x):
-        """knudsen's own first guess (conduction_solve.cpp): linear ln T, uniform nu, Fourier q."""
-        z = self.lib.knudsen_conduction_z(self.handle, self.nu_bar)
-        T_mean = 0.5 * (1.0 + self.ratio)
-        slope = self.fun(np.array([0.5]), np.array([[math.log(T_mean)], [z], [1.0], [0.0]]))[0, 0]
-        q = (1.0 / (slope * T_mean)) * (self.ratio - 1.0)  # -K_eff (T_H - T_C)
-        return np.vstack([x * math.log(self.ratio), np.full_like(x, z), np.full_like(x, q),
-                          self.nu_bar * x])
+    def first_guess(self, x):
+        """knudsen's own first guess (elastic_guess in conduction_solve.cpp): T^{3/2} linear,
+        nu proportional to 1/T with mean nu-bar, q from the effective conductivity at T = 1."""
+        growth = self.ratio ** 1.5 - 1.0
+        T = (1.0 + growth * x) ** (2.0 / 3.0)
+        mean_inverse_T = 1.0 if abs(growth) < 1e-12 else 3.0 * ((1.0 + growth) ** (1 / 3) - 1) / growth
+        scale = self.nu_bar / mean_inverse_T
+        z_mean = self.lib.knudsen_conduction_z(self.handle, self.nu_bar)
+        slope = self.fun(np.array([0.5]), np.array([[0.0], [z_mean], [1.0], [0.0]]))[0, 0]
+        q = (1.0 / slope) * (2.0 / 3.0) * growth  # -K_eff (2/3)(R^{3/2} - 1)
+        pole = self.lib.knudsen_conduction_nu(self.handle, 50.0)
+        nu = np.minimum(scale / T, 0.5 * pole)
+        z = np.array([self.lib.knudsen_conduction_z(self.handle, v) for v in nu])
+        cumulative = scale * x if abs(growth) < 1e-12 else \
+            scale * 3.0 * ((1.0 + growth * x) ** (1 / 3) - 1.0) / growth
+        return np.vstack([np.log(T), z, np.full_like(x, q), cumulative])
 
     def physical(self, y):
         nu = np.array([self.lib.knudsen_conduction_nu(self.handle, z) for z in y[1]])
@@ -164,7 +172,7 @@ def reference(build, case, work):
 def run_scipy(problem, tol, exact, repetitions, fun=None):
     """scipy on the problem; with `fun` (a numpy closure) instead of knudsen's, and no Jacobian."""
     x0 = np.linspace(0.0, 1.0, 11)
-    y0 = problem.linear_guess(x0)
+    y0 = problem.first_guess(x0)
     times, result = [], None
     for _ in range(repetitions):
         start = time.perf_counter()

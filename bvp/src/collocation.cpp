@@ -21,7 +21,9 @@ bool all_finite(std::span<const double> v) {
 }
 
 // Inner Newton iteration on the stage equations: converged when the scaled stage residual is at
-// round-off level, or when the last correction was so small that the next would be below it.
+// round-off level, or when the last correction was so small that the next would be below it; when
+// its quadratic convergence stalls above round-off (slopes with rounding noise, as a closure next
+// to a pole), accepted at the noise tolerance, and the outer Newton judges the consequence.
 constexpr double stage_residual_tolerance = 1e-13;
 constexpr double stage_correction_tolerance = 1e-10;
 constexpr double stage_noise_tolerance = 1e-6;

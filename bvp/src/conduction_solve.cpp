@@ -149,25 +149,32 @@ bvp::Solution uniform_elastic(const Parameters& parameters, const bvp::SolverOpt
                             quick);
 }
 
-// A linear temperature profile at uniform ν̄ with the heat flux of Fourier's law there.
-bvp::Guess linear_guess(const ConductionProblem& problem) {
+// The elastic, dilute conduction profile as a first guess: with q constant and K ∝ √T, T^{3/2}
+// is linear in x; ν ∝ 1/T (uniform pressure of an ideal gas), scaled so that ∫ν dx = ν̄; q from
+// K_eff at T = 1 and ν̄ (θ' = −q/(T K_eff) for a unit flux gives K_eff).
+bvp::Guess elastic_guess(const ConductionProblem& problem) {
   const Parameters& p = problem.parameters();
-  const double log_ratio = std::log(p.temperature_ratio);
-  const double z = problem.packing_variable(p.nu_bar);
-  const double T_mean = 0.5 * (1.0 + p.temperature_ratio);
-  double y[4] = {std::log(T_mean), z, 0.0, 0.0}, f[4];
+  const double ratio = p.temperature_ratio;
+  const double growth = std::pow(ratio, 1.5) - 1.0;
+  const auto temperature = [growth](double x) { return std::cbrt(std::pow(1.0 + growth * x, 2)); };
+  // ∫ 1/T dx = ∫ (1 + g x)^{-2/3} dx = 3((1 + g)^{1/3} − 1)/g
+  const double mean_inverse_T =
+      std::abs(growth) < 1e-12 ? 1.0 : 3.0 * (std::cbrt(1.0 + growth) - 1.0) / growth;
+  const double scale = p.nu_bar / mean_inverse_T;
+  double y[4] = {0.0, problem.packing_variable(p.nu_bar), 1.0, 0.0}, f[4];
   problem.rhs(0.5, y, f);
-  // with q = 0 the rhs gives no conductivity; use K_eff from a unit flux instead
-  y[heat_flux] = 1.0;
-  problem.rhs(0.5, y, f);
-  const double conductivity = -1.0 / (f[log_temperature] * T_mean);  // θ' = −q/(T K_eff)
-  const double q = -conductivity * (p.temperature_ratio - 1.0);
-  const double nu_bar = p.nu_bar;
-  return bvp::guess_from(problem, 10, [=](double x, std::span<double> v) {
-    v[log_temperature] = x * log_ratio;
-    v[packing] = z;
+  const double conductivity = -1.0 / f[log_temperature];
+  const double q = -conductivity * (2.0 / 3.0) * growth;
+  return bvp::guess_from(problem, 10, [=, &problem](double x, std::span<double> v) {
+    const double T = temperature(x);
+    const double nu = std::min(scale / T, 0.5 * problem.pole());
+    v[log_temperature] = std::log(T);
+    v[packing] = problem.packing_variable(nu);
     v[heat_flux] = std::isfinite(q) ? q : 0.0;
-    v[cumulative] = nu_bar * x;
+    // ν̄_cum = scale ∫_0^x dx'/T = scale · 3((1 + g x)^{1/3} − 1)/g
+    v[cumulative] = std::abs(growth) < 1e-12
+                        ? scale * x
+                        : scale * 3.0 * (std::cbrt(1.0 + growth * x) - 1.0) / growth;
   });
 }
 
@@ -262,11 +269,11 @@ Result solve(const Parameters& parameters, const bvp::SolverOptions& options,
       // the cure, not finer meshes.
       bvp::SolverOptions quick = options;
       quick.refine_on_failure = false;
-      result.solution = bvp::solve(*problem, linear_guess(*problem), quick);
-      result.strategy = "Newton from a linear profile";
+      result.solution = bvp::solve(*problem, elastic_guess(*problem), quick);
+      result.strategy = "Newton from the elastic dilute profile";
       solved = true;
     } catch (const SolverError& error) {
-      failures += fmt::format("from a linear profile: {}; ", error.what());
+      failures += fmt::format("from the elastic dilute profile: {}; ", error.what());
     }
   }
   if (!solved) {

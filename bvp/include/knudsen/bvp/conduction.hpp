@@ -121,10 +121,11 @@ State state_at(const ConductionProblem& problem, const bvp::Solution& solution, 
 std::vector<State> profile(const Result& result, int points = 0);
 
 // Solves the problem. With a neighbour (a solution at nearby parameters) it starts from it and,
-// failing that, continues from it; without one it tries Newton from a linear profile and, failing
-// that, continues from the exact uniform elastic state (e = 1, T_H/T_C = 1: T = 1, ν = ν̄, q = 0)
-// in λ ∈ [0, 1]: 1 − e² and ln(T_H/T_C) grow linearly in λ. Throws SolverError naming the last
-// parameters reached when it cannot; never returns an unconverged profile.
+// failing that, continues from it; without one it tries Newton from the elastic dilute profile
+// (T^{3/2} linear, ν ∝ 1/T) and, failing that, continues from the exact uniform elastic state (e =
+// 1, T_H/T_C = 1: T = 1, ν = ν̄, q = 0) in λ ∈ [0, 1]: 1 − e² and ln(T_H/T_C) grow linearly in λ.
+// Throws SolverError naming the last parameters reached when it cannot; never returns an
+// unconverged profile.
 Result solve(const Parameters& parameters, const bvp::SolverOptions& options,
              const Result* neighbour = nullptr);
 
