@@ -95,7 +95,7 @@ struct State {
 };
 
 // What the checks found in a solution (computed independently of the collocation equations, by
-// 8-point Gauss quadrature of the interpolant on every mesh interval).
+// 5-point Gauss quadrature of the interpolant on every mesh interval).
 struct Checks {
   double mass_defect = 0.0;  // ∫ν dx − ν̄ (eq 23; L = 1)
   double energy_defect = 0.0;  // (∫γ dx − (q(0) − q(1))) / max(|q(0)|, |q(1)|, ∫γ dx)  (eq 18)
@@ -121,10 +121,11 @@ State state_at(const ConductionProblem& problem, const bvp::Solution& solution, 
 std::vector<State> profile(const Result& result, int points = 0);
 
 // Solves the problem. With a neighbour (a solution at nearby parameters) it starts from it and,
-// failing that, continues from it; without one it tries Newton from a linear profile and, failing
-// that, continues from the exact uniform elastic state (e = 1, T_H/T_C = 1: T = 1, ν = ν̄, q = 0)
-// in λ ∈ [0, 1]: 1 − e² and ln(T_H/T_C) grow linearly in λ. Throws SolverError naming the last
-// parameters reached when it cannot; never returns an unconverged profile.
+// failing that, continues from it; without one it tries Newton from the elastic dilute profile
+// (T^{3/2} linear, ν ∝ 1/T) and, failing that, continues from the exact uniform elastic state (e =
+// 1, T_H/T_C = 1: T = 1, ν = ν̄, q = 0) in λ ∈ [0, 1]: 1 − e² and ln(T_H/T_C) grow linearly in λ.
+// Throws SolverError naming the last parameters reached when it cannot; never returns an
+// unconverged profile.
 Result solve(const Parameters& parameters, const bvp::SolverOptions& options,
              const Result* neighbour = nullptr);
 
