@@ -45,8 +45,10 @@ std::string scene_text(const System& s) {
         "[walls]\nx_low = { type = \"thermal\", T = 1.0 }\nx_high = { type = \"thermal\", T = 2.0 "
         "}\n";
   text += "[run]\nequilibrate = 0\ncollect = 1e9\n";  // (the benchmark stops it)
-  text += s.measured ? "[measure]\nstrips = 30\nquantities = [\"nu\", \"T\", \"q\", \"gamma\", "
-                       "\"Z\"]\nseries_every = 10\n"
+  text += s.measured ? fmt::format(
+                           "[measure]\nstrips = {}\nquantities = [\"nu\", \"T\", \"q\", \"gamma\", "
+                           "\"Z\"]\nseries_every = 10\n",
+                           std::min(30, static_cast<int>(s.L)))
                      : "[measure]\nquantities = []\nseries_every = 0\n";
   if (cell_size > 0.0) text += fmt::format("[engine]\ncell_size = {}\n", cell_size);
   return text;
@@ -169,6 +171,7 @@ int main(int argc, char** argv) {
                     static_cast<double>(t.run->scene().N));
   }
 
+  std::fflush(stdout);
   if (scaling) {  // cost per collision against N, ν = 0.05 and 0.15, walls and measurements on
     std::printf(
         "\n| N (nu 0.05) | ns per collision | N (nu 0.15) | ns per collision "
@@ -193,6 +196,7 @@ int main(int argc, char** argv) {
       }
       std::printf("| %zu | %s | %zu | %s |\n", sizes[0], cells[0].c_str(), sizes[1],
                   cells[1].c_str());
+      std::fflush(stdout);
     }
   }
   return 0;

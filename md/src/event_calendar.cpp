@@ -12,7 +12,7 @@ namespace knudsen::md {
 namespace {
 // Sizing: a bucket holds about this many events on average, and the ring spans this many mean
 // event intervals; later events wait in the overflow list. Measured in bench/md_speed: the
-// collision rate is flat within a few percent for 2–16 events per bucket.
+// instruction count per collision is lowest near 3 (1: +1%, 8: +4%, 0.5: +5%).
 constexpr double events_per_bucket = 3.0;
 constexpr double horizon_in_mean_intervals = 4.0;
 }  // namespace
@@ -27,6 +27,10 @@ void EventCalendar::rebuild(const std::vector<double>& times, double now) {
   overflow_count_ = 0;
   origin_ = now;
   current_ = 0;
+  last_time_ = now;
+  pops_ = advances_ = overflow_moves_ = 0;
+  check_interval_ =
+      std::max<std::uint64_t>(std::uint64_t{1} << 16, 8 * static_cast<std::uint64_t>(n));
 
   double sum = 0.0;
   std::size_t finite = 0;
@@ -67,6 +71,7 @@ void EventCalendar::advance_bucket() {
     redistribute_overflow();
   } else {
     ++current_;
+    ++advances_;
     if ((current_ & mask_) == 0) redistribute_overflow();
   }
   const auto slot = static_cast<std::size_t>(current_ & mask_);
@@ -89,10 +94,33 @@ void EventCalendar::redistribute_overflow() {
     if ((node.time - origin_) * inverse_width_ < horizon) {
       unlink(overflow_, i);
       --overflow_count_;
+      ++overflow_moves_;
       insert(i, node.time);
     }
     i = next;
   }
+}
+
+void EventCalendar::retune() {
+  // pops per bucket stepped through, against the target; and how much passed through overflow
+  const double per_bucket =
+      static_cast<double>(pops_) / static_cast<double>(std::max<std::uint64_t>(advances_, 1));
+  const bool drifted = per_bucket > 4.0 * events_per_bucket ||
+                       per_bucket < 0.25 * events_per_bucket || overflow_moves_ > pops_ / 4;
+  if (!drifted) {
+    pops_ = advances_ = overflow_moves_ = 0;
+    return;
+  }
+  std::vector<double> times(nodes_.size());
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].slot ==
+        not_scheduled) {  // (only a calendar with every particle in it is re-sized)
+      pops_ = advances_ = overflow_moves_ = 0;
+      return;
+    }
+    times[i] = nodes_[i].time;
+  }
+  rebuild(times, last_time_);
 }
 
 std::size_t EventCalendar::memory_bytes() const {

@@ -26,7 +26,10 @@ TEST_CASE("calendar: pops in (time, index) order like an ordered set") {
     calendar.rebuild(times, now);
     std::set<std::pair<double, int>> reference;
     for (int i = 0; i < n; ++i) reference.insert({times[static_cast<std::size_t>(i)], i});
-    for (int step = 0; step < 20000; ++step) {
+    // 200000 steps, the event rate changing a hundredfold at half-time so that the calendar
+    // re-sizes its buckets on the way (after 65536 pops it checks their occupancy)
+    for (int step = 0; step < 200000; ++step) {
+      const double scale = step < 100000 ? 1.0 : 100.0;
       const int i = calendar.pop();
       REQUIRE(!reference.empty());
       CHECK(*reference.begin() == std::make_pair(calendar.time(i), i));
@@ -34,14 +37,16 @@ TEST_CASE("calendar: pops in (time, index) order like an ordered set") {
       now = calendar.time(i);
       // reschedule the popped one, sometimes at the same time as others, sometimes far away
       const double u = random.uniform();
-      const double t = u < 0.05 ? now : (u < 0.07 ? now + 500.0 : now + random.uniform(0.0, 2.0));
+      const double t =
+          u < 0.05 ? now
+                   : (u < 0.07 ? now + 500.0 * scale : now + scale * random.uniform(0.0, 2.0));
       calendar.schedule(i, t);
       reference.insert({t, i});
       // and replace a random other particle's event (a partner's new prediction)
       const int j = static_cast<int>(random.uniform() * n);
       if (calendar.scheduled(j)) {
         reference.erase({calendar.time(j), j});
-        const double tj = now + random.uniform(0.0, 3.0);
+        const double tj = now + scale * random.uniform(0.0, 3.0);
         calendar.schedule(j, tj);
         reference.insert({tj, j});
       }

@@ -21,8 +21,8 @@ class BinaryWriter {
     static_assert(std::is_trivially_copyable_v<T>);
     out_.write(reinterpret_cast<const char*>(&value), sizeof(T));
   }
-  template <class T>
-  void put(const std::vector<T>& values) {
+  template <class T, class A>
+  void put(const std::vector<T, A>& values) {
     static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(values.size());
     out_.write(reinterpret_cast<const char*>(values.data()),
@@ -45,8 +45,8 @@ class BinaryReader {
     static_assert(std::is_trivially_copyable_v<T>);
     read(reinterpret_cast<char*>(&value), sizeof(T));
   }
-  template <class T>
-  void get(std::vector<T>& values) {
+  template <class T, class A>
+  void get(std::vector<T, A>& values) {
     static_assert(std::is_trivially_copyable_v<T>);
     std::uint64_t size = 0;
     get(size);

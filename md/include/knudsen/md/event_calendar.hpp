@@ -16,6 +16,8 @@
 #include <limits>
 #include <vector>
 
+#include "knudsen/md/large_array.hpp"
+
 namespace knudsen::md {
 
 class EventCalendar {
@@ -66,9 +68,12 @@ class EventCalendar {
   void remove_current(std::size_t position);
   void advance_bucket();
   void redistribute_overflow();
+  // Re-sizes the buckets for the current event rate when their occupancy has drifted far from
+  // the target (a cooling or heating gas, or a start from a lattice); changes no order.
+  void retune();
 
-  std::vector<Node> nodes_;
-  std::vector<std::int32_t> ring_;  // heads of the bucket lists
+  LargeArray<Node> nodes_;
+  LargeArray<std::int32_t> ring_;  // heads of the bucket lists
   std::int32_t overflow_ = -1;
   std::vector<Entry> current_events_;  // the current bucket, unsorted
   std::size_t ring_count_ = 0;         // events in the ring
@@ -78,6 +83,12 @@ class EventCalendar {
   double inverse_width_ = 1.0;
   std::int64_t current_ = 0;  // absolute index of the current bucket
   std::int64_t mask_ = 0;
+  // occupancy statistics since the last sizing
+  double last_time_ = 0.0;            // time of the last popped event
+  std::uint64_t pops_ = 0;            // events popped
+  std::uint64_t check_interval_ = 1;  // pops between checks: a re-sizing (O(N)) stays rare
+  std::uint64_t advances_ = 0;        // buckets stepped through
+  std::uint64_t overflow_moves_ = 0;  // events moved out of the overflow list
 };
 
 // ---- the hot path, inline
@@ -115,12 +126,14 @@ inline void EventCalendar::erase(std::int32_t i) {
 }
 
 inline std::int32_t EventCalendar::pop() {
+  if (++pops_ == check_interval_) retune();
   while (current_events_.empty()) advance_bucket();
   std::size_t first = 0;
   for (std::size_t k = 1; k < current_events_.size(); ++k) {
     if (earlier(current_events_[k], current_events_[first])) first = k;
   }
   const std::int32_t id = current_events_[first].id;
+  last_time_ = current_events_[first].time;
   remove_current(first);
   nodes_[static_cast<std::size_t>(id)].slot = not_scheduled;
   return id;

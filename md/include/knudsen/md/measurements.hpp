@@ -135,8 +135,8 @@ class Measurements {
 
   // collection
   bool collecting_ = false;
-  std::vector<double> segment_x_;  // where each particle's current segment started
-  std::vector<double> segment_t_;
+  LargeArray<double> segment_x_;  // where each particle's current segment started
+  LargeArray<double> segment_t_;
   StripSums current_;
   double block_start_ = 0.0;  // since the time origin
   GlobalTotals totals_at_block_start_;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "knudsen/md/event_calendar.hpp"
+#include "knudsen/md/large_array.hpp"
 #include "knudsen/md/random.hpp"
 #include "knudsen/md/vec3.hpp"
 
@@ -93,28 +94,28 @@ struct Counters {
 
 struct EngineState {
   Geometry geometry;
-  std::vector<Particle> particles;
-  std::vector<Schedule> schedule;
-  std::vector<std::int32_t> cell_head;  // first particle of each cell, −1 if empty
-  std::vector<std::int32_t> cell_next;  // next particle in the same cell, −1 at the end
+  LargeArray<Particle> particles;
+  LargeArray<Schedule> schedule;
+  LargeArray<std::int32_t> cell_head;  // first particle of each cell, −1 if empty
+  LargeArray<std::int32_t> cell_next;  // next particle in the same cell, −1 at the end
   // One bit per cell, set if it holds a particle: a scan tests 9 or 27 bits in a few kB of L1
   // cache and follows only occupied cells (in a dilute gas almost every cell is empty). Kept twice:
   // x-major (the linear cell index) and y-major, so that the three cells of any row of a scan —
   // along x, or along y for the layer met after a crossing in x — are three adjacent bits.
-  std::vector<std::uint64_t> occupied;
-  std::vector<std::uint64_t> occupied_y;
-  KNUDSEN_HOT_INLINE static bool bit(const std::vector<std::uint64_t>& map, std::size_t k) {
+  LargeArray<std::uint64_t> occupied;
+  LargeArray<std::uint64_t> occupied_y;
+  KNUDSEN_HOT_INLINE static bool bit(const LargeArray<std::uint64_t>& map, std::size_t k) {
     return (map[k >> 6] >> (k & 63)) & 1U;
   }
   // Bits k, k + 1, k + 2 of a map: one unaligned load of the 16 bits around them (the maps have a
   // spare word at the end).
-  KNUDSEN_HOT_INLINE static std::uint32_t three_bits(const std::vector<std::uint64_t>& map,
+  KNUDSEN_HOT_INLINE static std::uint32_t three_bits(const LargeArray<std::uint64_t>& map,
                                                      std::size_t k) {
     std::uint16_t bits;
     std::memcpy(&bits, reinterpret_cast<const unsigned char*>(map.data()) + (k >> 3), sizeof bits);
     return (static_cast<std::uint32_t>(bits) >> (k & 7)) & 7U;
   }
-  KNUDSEN_HOT_INLINE static void set_bit(std::vector<std::uint64_t>& map, std::size_t k, bool on) {
+  KNUDSEN_HOT_INLINE static void set_bit(LargeArray<std::uint64_t>& map, std::size_t k, bool on) {
     const std::uint64_t mask = std::uint64_t{1} << (k & 63);
     map[k >> 6] = on ? (map[k >> 6] | mask) : (map[k >> 6] & ~mask);
   }
@@ -142,7 +143,7 @@ struct EngineState {
     *link = cell_next[static_cast<std::size_t>(i)];
     if (cell_head[cell] < 0) mark(i, false);
   }
-  std::vector<double> last_collision;  // TC model: time of each particle's last pair collision
+  LargeArray<double> last_collision;  // TC model: time of each particle's last pair collision
   EventCalendar calendar;
   Random random;
 
