@@ -304,52 +304,37 @@ std::size_t Measurements::memory_bytes() const {
 
 // ---- checkpoints
 
-void Measurements::save(BinaryWriter& out) const {
-  out.put(totals_);
-  out.put(kinetic_energy_);
-  out.put(x_sum_);
-  out.put(momentum_x_);
-  out.put(last_change_);
-  out.put(collecting_);
-  out.put(segment_x_);
-  out.put(segment_t_);
-  out.put(current_.data);
-  out.put(block_start_);
-  out.put(totals_at_block_start_);
-  out.put<std::uint64_t>(blocks_.size());
-  for (const Block& block : blocks_) {
-    out.put(block.start);
-    out.put(block.end);
-    out.put(block.global);
-    out.put(block.strips.data);
+template <class Io, class Self>
+void Measurements::exchange(Io& io, Self& m) {
+  io.field(m.totals_);
+  io.field(m.kinetic_energy_);
+  io.field(m.x_sum_);
+  io.field(m.momentum_x_);
+  io.field(m.last_change_);
+  io.field(m.collecting_);
+  io.field(m.segment_x_);
+  io.field(m.segment_t_);
+  io.field(m.current_.data);
+  io.field(m.block_start_);
+  io.field(m.totals_at_block_start_);
+  io.count(m.blocks_);
+  for (auto& block : m.blocks_) {
+    io.field(block.start);
+    io.field(block.end);
+    io.field(block.global);
+    io.field(block.strips.data);
   }
-  out.put(series_);
-  out.put(totals_at_sample_);
+  io.field(m.series_);
+  io.field(m.totals_at_sample_);
+}
+
+void Measurements::save(BinaryWriter& out) const {
+  exchange(out, *this);
 }
 
 void Measurements::load(BinaryReader& in) {
-  in.get(totals_);
-  in.get(kinetic_energy_);
-  in.get(x_sum_);
-  in.get(momentum_x_);
-  in.get(last_change_);
-  in.get(collecting_);
-  in.get(segment_x_);
-  in.get(segment_t_);
-  in.get(current_.data);
-  in.get(block_start_);
-  in.get(totals_at_block_start_);
-  const auto count = in.get<std::uint64_t>();
-  blocks_.assign(count, Block{});
-  for (Block& block : blocks_) {
-    in.get(block.start);
-    in.get(block.end);
-    in.get(block.global);
-    block.strips.strips = strips_;
-    in.get(block.strips.data);
-  }
-  in.get(series_);
-  in.get(totals_at_sample_);
+  exchange(in, *this);
+  for (Block& block : blocks_) block.strips.strips = strips_;
   if (current_.data.size() != static_cast<std::size_t>(StripSums::field_count * strips_)) {
     throw InputError("checkpoint '" + in.source() + "' does not match the scene's strips");
   }

@@ -18,6 +18,23 @@ namespace {
 constexpr char checkpoint_magic[] = "knudsen-md-checkpoint";
 constexpr std::uint32_t checkpoint_version = 1;
 
+// The engine's state in checkpoint order: one list for writing (State const) and reading.
+template <class Io, class State>
+void exchange_state(Io& io, State& s) {
+  io.field(s.particles);
+  io.field(s.schedule);
+  io.field(s.cell_head);
+  io.field(s.cell_next);
+  io.field(s.occupied);
+  io.field(s.occupied_y);
+  io.field(s.last_collision);
+  for (int k = 0; k < Random::state_words; ++k) io.field(s.random.state()[k]);
+  io.field(s.now);
+  io.field(s.time_origin);
+  io.field(s.next_origin_reset);
+  io.field(s.counters);
+}
+
 std::uint64_t pairs_for(double collisions_per_particle, std::size_t N) {
   // collisions per particle count both partners: 2 × pair collisions / N
   return static_cast<std::uint64_t>(
@@ -131,6 +148,16 @@ RunResults Run::results(double wall_seconds) const {
 
 // ---- checkpoints
 
+template <class Io, class Self>
+void Run::exchange_progress(Io& io, Self& run) {
+  io.field(run.next_series_);
+  io.field(run.next_block_);
+  io.field(run.collecting_);
+  io.field(run.finished_);
+  io.field(run.kinetic_energy_start_);
+  io.field(run.kinetic_energy_end_);
+}
+
 void Run::save(std::ostream& out, double wall_seconds) const {
   BinaryWriter w(out);
   out.write(checkpoint_magic, sizeof checkpoint_magic);
@@ -139,25 +166,8 @@ void Run::save(std::ostream& out, double wall_seconds) const {
   w.put<std::uint32_t>(sizeof(Schedule));
   w.put(scene_.text);
   w.put(wall_seconds);
-  w.put(next_series_);
-  w.put(next_block_);
-  w.put(collecting_);
-  w.put(finished_);
-  w.put(kinetic_energy_start_);
-  w.put(kinetic_energy_end_);
-  const EngineState& s = engine_->state();
-  w.put(s.particles);
-  w.put(s.schedule);
-  w.put(s.cell_head);
-  w.put(s.cell_next);
-  w.put(s.occupied);
-  w.put(s.occupied_y);
-  w.put(s.last_collision);
-  for (int k = 0; k < Random::state_words; ++k) w.put(s.random.state()[k]);
-  w.put(s.now);
-  w.put(s.time_origin);
-  w.put(s.next_origin_reset);
-  w.put(s.counters);
+  exchange_progress(w, *this);
+  exchange_state(w, engine_->state());
   w.put<std::uint8_t>(engine_->measurements() ? 1 : 0);
   if (const Measurements* m = engine_->measurements()) m->save(w);
   w.put<std::uint32_t>(0x454e44u);  // "END"
@@ -187,32 +197,16 @@ std::unique_ptr<Run> Run::resume(const Scene& scene, std::istream& in, const std
   }
   auto run = std::unique_ptr<Run>(new Run(scene, make_engine_unstarted(scene)));
   r.get(wall_seconds);
-  r.get(run->next_series_);
-  r.get(run->next_block_);
-  r.get(run->collecting_);
-  r.get(run->finished_);
-  r.get(run->kinetic_energy_start_);
-  r.get(run->kinetic_energy_end_);
+  exchange_progress(r, *run);
   EngineState& s = run->engine_->state();
   const std::size_t N = s.particles.size(), cells = s.cell_head.size(), words = s.occupied.size(),
                     last = s.last_collision.size();
-  r.get(s.particles);
-  r.get(s.schedule);
-  r.get(s.cell_head);
-  r.get(s.cell_next);
-  r.get(s.occupied);
-  r.get(s.occupied_y);
-  r.get(s.last_collision);
+  exchange_state(r, s);
   if (s.particles.size() != N || s.schedule.size() != N || s.cell_next.size() != N ||
       s.cell_head.size() != cells || s.occupied.size() != words ||
       s.last_collision.size() != last) {
     throw InputError(fmt::format("checkpoint '{}' does not match the scene's system", source));
   }
-  for (int k = 0; k < Random::state_words; ++k) r.get(s.random.state()[k]);
-  r.get(s.now);
-  r.get(s.time_origin);
-  r.get(s.next_origin_reset);
-  r.get(s.counters);
   const auto has_measurements = r.get<std::uint8_t>();
   if ((has_measurements != 0) != (run->engine_->measurements() != nullptr)) {
     throw InputError(

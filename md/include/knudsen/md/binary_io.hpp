@@ -32,6 +32,16 @@ class BinaryWriter {
     put<std::uint64_t>(text.size());
     out_.write(text.data(), static_cast<std::streamsize>(text.size()));
   }
+  // For field lists shared by writing and reading (see exchange functions): write a field, or
+  // the number of elements of a container whose elements are then written one by one.
+  template <class T>
+  void field(const T& value) {
+    put(value);
+  }
+  template <class Container>
+  void count(const Container& values) {
+    put<std::uint64_t>(values.size());
+  }
 
  private:
   std::ostream& out_;
@@ -60,6 +70,16 @@ class BinaryReader {
     if (size > (std::uint64_t{1} << 32)) fail();
     text.resize(size);
     read(text.data(), size);
+  }
+  template <class T>
+  void field(T& value) {
+    get(value);
+  }
+  template <class Container>
+  void count(Container& values) {
+    const auto n = get<std::uint64_t>();
+    if (n > (std::uint64_t{1} << 32)) fail();
+    values.resize(n);
   }
   template <class T>
   T get() {

@@ -111,6 +111,8 @@ class Measurements {
   // Everything needed to continue a run bit for bit.
   void save(BinaryWriter& out) const;
   void load(BinaryReader& in);
+  template <class Io, class Self>
+  static void exchange(Io& io, Self& m);  // the fields, for writing and reading
 
  private:
   void integrate_to(double t);

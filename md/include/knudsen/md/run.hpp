@@ -43,6 +43,8 @@ class Run {
   void plan();
   std::uint64_t next_milestone() const;
   void handle_milestones();
+  template <class Io, class Self>
+  static void exchange_progress(Io& io, Self& run);  // checkpoint fields, for writing and reading
 
   Scene scene_;
   std::unique_ptr<Engine> engine_;
