@@ -55,8 +55,8 @@ std::string clock_text(double seconds) {
 class Progress {
  public:
   explicit Progress(bool terminal) : terminal_(terminal) {}
-  void update(const md::Run& run, double rate) {
-    if (!terminal_ || seconds_since(last_) < 0.25) return;
+  void update(const md::Run& run, double rate, bool force = false) {
+    if (!terminal_ || (!force && seconds_since(last_) < 0.25)) return;
     last_ = Clock::now();
     const double done = run.collisions_per_particle(), total = run.total_collisions_per_particle();
     const double fraction = total > 0.0 ? std::min(1.0, done / total) : 1.0;
@@ -148,6 +148,10 @@ void run_md(const MdOptions& options) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  progress.update(
+      *run,
+      static_cast<double>(run->pair_collisions() - collisions_at_start) / seconds_since(start),
+      true);
   progress.finish();
   const double wall = wall_before + seconds_since(start);
   const md::RunResults results = run->results(wall);
