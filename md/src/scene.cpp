@@ -218,6 +218,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
         throw InputError(fmt::format("{}: the box must be at least 2 d long, got {}",
                                      where(source, *node, key), value));
       }
+      if (value > 30000.0) {  // cell coordinates are 16-bit
+        throw InputError(
+            fmt::format("{}: at most 30000 d long, got {}", where(source, *node, key), value));
+      }
       scene.box[a] = value;
     }
   }
@@ -245,6 +249,10 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   if (scene.N < 2) {
     throw InputError(fmt::format("{}: nu_bar = {} gives {} particles in this box; at least 2",
                                  reader.at(system, "system.", "nu_bar"), *nu_bar, scene.N));
+  }
+  if (scene.N > 2000000000) {  // particle indices are 32-bit
+    throw InputError(fmt::format("{}: {} particles; at most 2e9",
+                                 reader.at(system, "system.", nu_bar ? "nu_bar" : "N"), scene.N));
   }
   scene.nu_bar = static_cast<double>(scene.N) * sphere_volume / volume;
   scene.restitution = reader.number(system, "system.", "e").value_or(1.0);
@@ -364,6 +372,13 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     throw InputError(fmt::format("{}: must be >= 0 (0 = no time series), got {}",
                                  reader.at(measure, "measure.", "series_every"),
                                  scene.series_every));
+  }
+  if (scene.series_every > 0.0 && (scene.equilibrate + scene.collect) / scene.series_every > 1e7) {
+    throw InputError(
+        fmt::format("{}: {} collisions per particle between samples would make {:.3g} rows of "
+                    "time series; at most 1e7",
+                    reader.at(measure, "measure.", "series_every"), scene.series_every,
+                    (scene.equilibrate + scene.collect) / scene.series_every));
   }
   scene.blocks = static_cast<int>(reader.integer(measure, "measure.", "blocks").value_or(64));
   if (scene.blocks < 2 || scene.blocks > 100000) {
