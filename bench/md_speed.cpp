@@ -44,7 +44,7 @@ std::string scene_text(const System& s) {
     text +=
         "[walls]\nx_low = { type = \"thermal\", T = 1.0 }\nx_high = { type = \"thermal\", T = 2.0 "
         "}\n";
-  text += "[run]\nequilibrate = 0\ncollect = 1e9\n";  // (the benchmark stops it)
+  text += "[run]\nequilibrate = 0\ncollect = 1e6\n";  // (the benchmark stops it long before)
   text += s.measured ? fmt::format(
                            "[measure]\nstrips = {}\nquantities = [\"nu\", \"T\", \"q\", \"gamma\", "
                            "\"Z\"]\nseries_every = 10\n",

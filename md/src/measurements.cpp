@@ -8,6 +8,15 @@
 
 namespace knudsen::md {
 
+namespace {
+// floor(x) as an integer without a libm call (baseline x86-64 has no rounding instruction, so
+// std::floor is a function call, and this runs twice per collision and segment).
+long floor_to_long(double x) {
+  const auto truncated = static_cast<long>(x);
+  return static_cast<double>(truncated) > x ? truncated - 1 : truncated;
+}
+}  // namespace
+
 GlobalTotals operator-(const GlobalTotals& a, const GlobalTotals& b) {
   GlobalTotals d;
   d.pair_collisions = a.pair_collisions - b.pair_collisions;
@@ -114,7 +123,7 @@ void Measurements::end_segment(const EngineState& state, std::int32_t i, const V
 // ---- strips
 
 int Measurements::strip_of(double x) const {
-  const int s = static_cast<int>(std::floor(x * inverse_strip_width_));
+  const int s = static_cast<int>(floor_to_long(x * inverse_strip_width_));
   if (walls_) return std::clamp(s, 0, strips_ - 1);
   return ((s % strips_) + strips_) % strips_;
 }
@@ -163,7 +172,7 @@ void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
   // (cap′ × length) is smaller than the round-off of the exact form (ε × cap_moment / length).
   if (length < 1e-8) {
     const double x = 0.5 * (lo + hi);
-    const long s = static_cast<long>(std::floor(x * inverse_strip_width_));
+    const long s = floor_to_long(x * inverse_strip_width_);
     const int k = index(s);
     if (k < 0) return;
     centre_time[k] += duration;
@@ -187,7 +196,7 @@ void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
     return;
   }
   const double dt_dx = duration / length;
-  long s = static_cast<long>(std::floor(lo * inverse_strip_width_));
+  long s = floor_to_long(lo * inverse_strip_width_);
   int k = index(s);
   double lower = static_cast<double>(s) * w;
   double a = lo;
