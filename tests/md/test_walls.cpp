@@ -24,6 +24,39 @@ double enskog_ratio(double nu) {
   const double y = 4.0 * nu * g0;
   return (0.6 * y * (1.0 + 0.6 * y) + 32.0 / (25.0 * std::numbers::pi) * y * y) / (1.0 + 0.6 * y);
 }
+// The measured collisional flux over Enskog's prediction from the measured kinetic flux, summed
+// over the strips beyond 2.5 mean free paths λ = d/(6√2 ν) of either wall, with its standard
+// error from the jackknife over the raw blocks (neighbouring strips are correlated, so adding
+// the strips' own errors in quadrature would understate it).
+Estimate enskog_share(const Run& run, double Lx) {
+  const RunResults r = run.results(1.0);
+  const StripProfiles& strips = r.strips;
+  const ProfileColumn& nu = *strips.find("nu");
+  const ProfileColumn& q_kin = *strips.find("q_kin");
+  const ProfileColumn& q_coll = *strips.find("q_coll");
+  std::vector<std::size_t> bulk;
+  std::vector<double> weight;
+  for (std::size_t s : strips.reported()) {
+    CHECK(q_kin.value[s] < 0.0);  // same sign everywhere (eq 5 with ΔE2 − ΔE1)
+    CHECK(q_coll.value[s] < 0.0);
+    const double lambda = 1.0 / (6.0 * std::sqrt(2.0) * nu.value[s]) / Lx;
+    if (strips.x[s] < 2.5 * lambda || strips.x[s] > 1.0 - 2.5 * lambda) continue;
+    bulk.push_back(s);
+    weight.push_back(enskog_ratio(nu.value[s]));
+  }
+  const auto& blocks = run.engine().measurements()->blocks();
+  return jackknife(blocks.size(), [&](long without) {
+    double coll = 0.0, predicted = 0.0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      if (static_cast<long>(b) == without) continue;
+      for (std::size_t k = 0; k < bulk.size(); ++k) {
+        coll += 0.5 * blocks[b].strips.field(StripSums::collisional_flux)[bulk[k]];  // eq 5's 1/2
+        predicted += weight[k] * blocks[b].strips.field(StripSums::kinetic_flux)[bulk[k]];
+      }
+    }
+    return coll / predicted;
+  });
+}
 }  // namespace
 
 TEST_CASE("Enskog's ratio reproduces the reference values 0.155, 0.397, 0.758") {
@@ -48,9 +81,6 @@ TEST_CASE("thermal walls, e = 1: uniform heat flux, closed energy balance, Ensko
   const auto rows = strips.reported();
   REQUIRE(rows.size() == 28);
   const ProfileColumn& q = *strips.find("q");
-  const ProfileColumn& q_kin = *strips.find("q_kin");
-  const ProfileColumn& q_coll = *strips.find("q_coll");
-  const ProfileColumn& nu = *strips.find("nu");
 
   // Uniform, as the issue puts it: every interior strip's q within 4 of its standard errors of
   // the mean. That error is mostly a common mode (the whole profile's flux fluctuates together from
@@ -110,27 +140,12 @@ TEST_CASE("thermal walls, e = 1: uniform heat flux, closed energy balance, Ensko
         4.0 * std::hypot(mean_se, 0.5 * std::hypot(low.error, high.error)));
 
   // Same sign in every interior strip (eq 5 with ΔE2 − ΔE1), and Enskog's share outside the
-  // Knudsen layers (2.5 mean free paths λ = d/(6√2 ν) from each wall).
-  double measured_coll = 0.0, measured_kin = 0.0, enskog_coll = 0.0, var_coll = 0.0, var_kin = 0.0;
-  for (std::size_t s : rows) {
-    CHECK(q_kin.value[s] < 0.0);
-    CHECK(q_coll.value[s] < 0.0);
-    const double lambda = 1.0 / (6.0 * std::sqrt(2.0) * nu.value[s]) / text.Lx;
-    if (strips.x[s] < 2.5 * lambda || strips.x[s] > 1.0 - 2.5 * lambda) continue;
-    measured_coll += q_coll.value[s];
-    measured_kin += q_kin.value[s];
-    enskog_coll += enskog_ratio(nu.value[s]) * q_kin.value[s];
-    var_coll += q_coll.error[s] * q_coll.error[s];
-    var_kin += q_kin.error[s] * q_kin.error[s];
-  }
-  const double ratio = measured_coll / enskog_coll;
-  const double ratio_se = ratio * std::sqrt(var_coll / (measured_coll * measured_coll) +
-                                            var_kin / (measured_kin * measured_kin));
-  MESSAGE("q_coll / q_kin = ", measured_coll / measured_kin, "; measured over Enskog's = ", ratio,
-          " +- ", ratio_se);
-  // Enskog's theory is itself approximate (molecular chaos at contact); at ν ≈ 0.05 its transport
-  // coefficients are within a few percent of MD. Tolerance: 10% plus 3 standard errors.
-  CHECK(std::abs(ratio - 1.0) < 0.10 + 3.0 * ratio_se);
+  // Knudsen layers. Enskog's theory is itself approximate (molecular chaos at contact); at these
+  // densities its conductivity is within a few percent of MD. Tolerance: 10% plus 3 standard
+  // errors.
+  const Estimate share = enskog_share(run, text.Lx);
+  MESSAGE("nu = 0.05: measured q_coll over Enskog's = ", share.value, " +- ", share.error);
+  CHECK(std::abs(share.value - 1.0) < 0.10 + 3.0 * share.error);
 }
 
 // The paper's Figure 7 system (e = 0.9, ν̄ = 0.05, T_H = T_C), shorter: the energy balance
@@ -169,4 +184,23 @@ TEST_CASE("thermal walls, e = 0.9: dq/dx = -gamma strip by strip, wall input = d
   CHECK(std::abs(in.value - lost.value) < 4.0 * std::hypot(in.error, lost.error));
   CHECK(r.heat_flux_wall_low->value > 0.0);  // heat flows in at both walls
   CHECK(r.heat_flux_wall_high->value < 0.0);
+}
+
+// The same ratio in a dense gas, where the collisional part is three quarters of the kinetic one:
+// ν̄ = 0.15 between walls 1 : 2, L_x = 35 d with a narrower cross-section (12 d × 12 d, N = 1444;
+// the ratio is local); 12000 collisions per particle make its error about 2%.
+TEST_CASE("thermal walls, e = 1, nu = 0.15: q_coll and q_kin have one sign, their ratio Enskog's") {
+  SceneText text;
+  text.Lx = 35.0;
+  text.Ly = text.Lz = 12.0;
+  text.nu_bar = 0.15;
+  text.walls = true;
+  text.equilibrate = 300.0;
+  text.collect = 12000.0;
+  text.quantities = R"(["nu", "q"])";
+  Run run(text.scene());
+  run_to_end(run);
+  const Estimate share = enskog_share(run, text.Lx);
+  MESSAGE("nu = 0.15: measured q_coll over Enskog's = ", share.value, " +- ", share.error);
+  CHECK(std::abs(share.value - 1.0) < 0.10 + 3.0 * share.error);
 }
