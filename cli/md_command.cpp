@@ -94,6 +94,12 @@ void run_md(const MdOptions& options) {
                                  : options.output;
   const std::string checkpoint =
       options.checkpoint_file.empty() ? output + ".checkpoint" : options.checkpoint_file;
+  if (!options.csv.empty() && !scene.quantities.strips()) {
+    std::cerr << fmt::format(
+        "knudsen md: warning: --csv: {} asks for no strip quantity (measure.quantities); "
+        "the profiles file will hold only x\n",
+        scene.source);
+  }
   if (!(options.checkpoint_seconds >= 0.0)) {
     throw InputError(fmt::format("--checkpoint must be >= 0 seconds (0: none), got {}",
                                  options.checkpoint_seconds));
