@@ -8,6 +8,15 @@
 
 namespace knudsen::md {
 
+namespace {
+// floor(x) as an integer without a libm call (baseline x86-64 has no rounding instruction, so
+// std::floor is a function call, and this runs twice per collision and segment).
+long floor_to_long(double x) {
+  const auto truncated = static_cast<long>(x);
+  return static_cast<double>(truncated) > x ? truncated - 1 : truncated;
+}
+}  // namespace
+
 GlobalTotals operator-(const GlobalTotals& a, const GlobalTotals& b) {
   GlobalTotals d;
   d.pair_collisions = a.pair_collisions - b.pair_collisions;
@@ -114,7 +123,7 @@ void Measurements::end_segment(const EngineState& state, std::int32_t i, const V
 // ---- strips
 
 int Measurements::strip_of(double x) const {
-  const int s = static_cast<int>(std::floor(x * inverse_strip_width_));
+  const int s = static_cast<int>(floor_to_long(x * inverse_strip_width_));
   if (walls_) return std::clamp(s, 0, strips_ - 1);
   return ((s % strips_) + strips_) % strips_;
 }
@@ -163,7 +172,7 @@ void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
   // (cap′ × length) is smaller than the round-off of the exact form (ε × cap_moment / length).
   if (length < 1e-8) {
     const double x = 0.5 * (lo + hi);
-    const long s = static_cast<long>(std::floor(x * inverse_strip_width_));
+    const long s = floor_to_long(x * inverse_strip_width_);
     const int k = index(s);
     if (k < 0) return;
     centre_time[k] += duration;
@@ -187,7 +196,7 @@ void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
     return;
   }
   const double dt_dx = duration / length;
-  long s = static_cast<long>(std::floor(lo * inverse_strip_width_));
+  long s = floor_to_long(lo * inverse_strip_width_);
   int k = index(s);
   double lower = static_cast<double>(s) * w;
   double a = lo;
@@ -304,52 +313,37 @@ std::size_t Measurements::memory_bytes() const {
 
 // ---- checkpoints
 
-void Measurements::save(BinaryWriter& out) const {
-  out.put(totals_);
-  out.put(kinetic_energy_);
-  out.put(x_sum_);
-  out.put(momentum_x_);
-  out.put(last_change_);
-  out.put(collecting_);
-  out.put(segment_x_);
-  out.put(segment_t_);
-  out.put(current_.data);
-  out.put(block_start_);
-  out.put(totals_at_block_start_);
-  out.put<std::uint64_t>(blocks_.size());
-  for (const Block& block : blocks_) {
-    out.put(block.start);
-    out.put(block.end);
-    out.put(block.global);
-    out.put(block.strips.data);
+template <class Io, class Self>
+void Measurements::exchange(Io& io, Self& m) {
+  io.field(m.totals_);
+  io.field(m.kinetic_energy_);
+  io.field(m.x_sum_);
+  io.field(m.momentum_x_);
+  io.field(m.last_change_);
+  io.field(m.collecting_);
+  io.field(m.segment_x_);
+  io.field(m.segment_t_);
+  io.field(m.current_.data);
+  io.field(m.block_start_);
+  io.field(m.totals_at_block_start_);
+  io.count(m.blocks_);
+  for (auto& block : m.blocks_) {
+    io.field(block.start);
+    io.field(block.end);
+    io.field(block.global);
+    io.field(block.strips.data);
   }
-  out.put(series_);
-  out.put(totals_at_sample_);
+  io.field(m.series_);
+  io.field(m.totals_at_sample_);
+}
+
+void Measurements::save(BinaryWriter& out) const {
+  exchange(out, *this);
 }
 
 void Measurements::load(BinaryReader& in) {
-  in.get(totals_);
-  in.get(kinetic_energy_);
-  in.get(x_sum_);
-  in.get(momentum_x_);
-  in.get(last_change_);
-  in.get(collecting_);
-  in.get(segment_x_);
-  in.get(segment_t_);
-  in.get(current_.data);
-  in.get(block_start_);
-  in.get(totals_at_block_start_);
-  const auto count = in.get<std::uint64_t>();
-  blocks_.assign(count, Block{});
-  for (Block& block : blocks_) {
-    in.get(block.start);
-    in.get(block.end);
-    in.get(block.global);
-    block.strips.strips = strips_;
-    in.get(block.strips.data);
-  }
-  in.get(series_);
-  in.get(totals_at_sample_);
+  exchange(in, *this);
+  for (Block& block : blocks_) block.strips.strips = strips_;
   if (current_.data.size() != static_cast<std::size_t>(StripSums::field_count * strips_)) {
     throw InputError("checkpoint '" + in.source() + "' does not match the scene's strips");
   }

@@ -21,8 +21,8 @@ class BinaryWriter {
     static_assert(std::is_trivially_copyable_v<T>);
     out_.write(reinterpret_cast<const char*>(&value), sizeof(T));
   }
-  template <class T>
-  void put(const std::vector<T>& values) {
+  template <class T, class A>
+  void put(const std::vector<T, A>& values) {
     static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(values.size());
     out_.write(reinterpret_cast<const char*>(values.data()),
@@ -31,6 +31,16 @@ class BinaryWriter {
   void put(const std::string& text) {
     put<std::uint64_t>(text.size());
     out_.write(text.data(), static_cast<std::streamsize>(text.size()));
+  }
+  // For field lists shared by writing and reading (see exchange functions): write a field, or
+  // the number of elements of a container whose elements are then written one by one.
+  template <class T>
+  void field(const T& value) {
+    put(value);
+  }
+  template <class Container>
+  void count(const Container& values) {
+    put<std::uint64_t>(values.size());
   }
 
  private:
@@ -45,8 +55,8 @@ class BinaryReader {
     static_assert(std::is_trivially_copyable_v<T>);
     read(reinterpret_cast<char*>(&value), sizeof(T));
   }
-  template <class T>
-  void get(std::vector<T>& values) {
+  template <class T, class A>
+  void get(std::vector<T, A>& values) {
     static_assert(std::is_trivially_copyable_v<T>);
     std::uint64_t size = 0;
     get(size);
@@ -60,6 +70,16 @@ class BinaryReader {
     if (size > (std::uint64_t{1} << 32)) fail();
     text.resize(size);
     read(text.data(), size);
+  }
+  template <class T>
+  void field(T& value) {
+    get(value);
+  }
+  template <class Container>
+  void count(Container& values) {
+    const auto n = get<std::uint64_t>();
+    if (n > (std::uint64_t{1} << 32)) fail();
+    values.resize(n);
   }
   template <class T>
   T get() {
