@@ -3,7 +3,7 @@
 knudsen_add_library(compare
   SOURCES src/profile_flux.cpp src/knudsen_layer.cpp src/profile_source.cpp
           src/reduced_domain.cpp src/md_vs_bvp.cpp
-  DEPENDS knudsen::conduction knudsen::theory knudsen::common
+  DEPENDS knudsen::conduction knudsen::md knudsen::theory knudsen::common
   PRIVATE_DEPENDS fmt::fmt)
 
 # The figure script, embedded in the executable so that `knudsen compare` works wherever it is

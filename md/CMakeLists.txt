@@ -15,6 +15,7 @@ knudsen_add_library(md
     # files
     src/output.cpp
     src/run_file_hdf5.cpp
+    src/run_file_read.cpp
     # wall laws
     src/wall_law.cpp
     src/thermal_wall.cpp

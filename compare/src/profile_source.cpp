@@ -2,12 +2,14 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <regex>
 
 #include <fmt/format.h>
 
 #include "knudsen/common/csv.hpp"
 #include "knudsen/common/error.hpp"
+#include "knudsen/md/output.hpp"
 
 namespace knudsen::compare {
 
@@ -23,16 +25,19 @@ std::optional<double> number_after(const std::string& text, const std::regex& pa
   return value;
 }
 
+// HDF5 files begin with the signature \x89HDF\r\n\x1a\n.
+bool is_hdf5(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char signature[8] = {};
+  in.read(signature, 8);
+  return in.gcount() == 8 && std::string(signature, 8) == std::string("\x89HDF\r\n\x1a\n", 8);
+}
+
 }  // namespace
 
 ProfileFile read_profile_file(const std::string& path) {
-  if (path.size() > 3 && path.substr(path.size() - 3) == ".h5") {
-    throw InputError(
-        fmt::format("{}: reading MD run files is not available in this build; pass "
-                    "the profiles CSV instead",
-                    path));
-  }
-  const Table table = read_csv(path);
+  // A knudsen md run file gives the same table, with the same comment lines, as its CSV.
+  const Table table = is_hdf5(path) ? md::read_run_profiles(path) : read_csv(path);
   ProfileFile file;
   file.profile = profile_from_table(table);
   file.description = path;

@@ -9,11 +9,7 @@
 
 namespace knudsen::md {
 
-namespace {
-
-const char* const profile_order[] = {"nu", "T", "q", "q_kin", "q_coll", "gamma"};
-
-std::vector<std::string> units_comments(const Scene& scene) {
+std::vector<std::string> profile_comments(const Scene& scene) {
   return {
       fmt::format("knudsen md {}: N = {}, nu_bar = {:.6g}, e = {}, L/d = [{}, {}, {}], seed = {}",
                   scene.source, scene.N, scene.nu_bar, scene.restitution, scene.box.x, scene.box.y,
@@ -27,13 +23,11 @@ std::vector<std::string> units_comments(const Scene& scene) {
   };
 }
 
-}  // namespace
-
 Table profiles_table(const Scene& scene, const RunResults& results) {
   const StripProfiles& strips = results.strips;
   const std::vector<std::size_t> rows = strips.reported();
   Table table(std::vector<std::string>{}, "profiles");
-  table.comments = units_comments(scene);
+  table.comments = profile_comments(scene);
   table.comments.push_back(
       scene.walls
           ? "the two wall-adjacent strips are measured but not reported here (see the HDF5 file)"
@@ -44,10 +38,10 @@ Table profiles_table(const Scene& scene, const RunResults& results) {
     return out;
   };
   table.add_column("x", pick(strips.x));
-  for (const char* name : profile_order) {
+  for (const char* name : profile_quantities) {
     if (const ProfileColumn* c = strips.find(name)) table.add_column(name, pick(c->value));
   }
-  for (const char* name : profile_order) {
+  for (const char* name : profile_quantities) {
     if (const ProfileColumn* c = strips.find(name))
       table.add_column(std::string(name) + "_se", pick(c->error));
   }

@@ -36,6 +36,15 @@ PY
 grep -q "heat-flux error edge" "$work/table.txt" || fail "table lacks the error-edge row"
 grep -q "lambda_wall = d/(6 nu_wall)" "$work/table.txt" || fail "table does not state the convention"
 
+# --- a knudsen md run file gives the same report as its CSV, with e and L/d read from it
+sed -e 's/^equilibrate = .*/equilibrate = 20/' -e 's/^collect = .*/collect = 40/' \
+  "$source_dir/examples/paper/fig7.toml" > "$work/tiny.toml"
+"$knudsen" md "$work/tiny.toml" -o "$work/tiny.h5" --csv "$work/tiny.csv" 2> /dev/null || fail "md run failed"
+"$knudsen" layer --input "$work/tiny.h5" --json | grep -v '"input"' > "$work/from-h5.json" || fail "layer on run.h5 failed"
+"$knudsen" layer --input "$work/tiny.csv" --json | grep -v '"input"' > "$work/from-csv.json" || fail "layer on the CSV failed"
+cmp -s "$work/from-h5.json" "$work/from-csv.json" || fail "run.h5 and its CSV give different reports"
+grep -q '"e": 0.9' "$work/from-h5.json" || fail "e not read from the run file"
+
 # --- bad input
 expect_error() {
   local fragment=$1
@@ -50,5 +59,8 @@ expect_error "must be in (0, 1]" --e 2 --L-over-d 35 --input "$sample"
 expect_error "--threshold must be positive" --e 1 --L-over-d 35 --input "$sample" --threshold -1
 printf 'x,nu,T,q\n1,0.1,1,1\n2,0.1,1.1,1\n3,0.1,1.2,1\n' > "$work/units.csv"
 expect_error "must lie in [0, 1]" --e 1 --L-over-d 35 --input "$work/units.csv"
+printf '\x89HDF\r\n\x1a\nbroken' > "$work/broken.h5"
+expect_error "cannot open '$work/broken.h5' as an HDF5 file" --input "$work/broken.h5"
+expect_error "--e is needed" --input "$work/units.csv"
 
 finish "knudsen layer"

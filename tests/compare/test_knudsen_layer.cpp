@@ -3,6 +3,7 @@
 
 #include <doctest/doctest.h>
 
+#include "knudsen/bvp/conduction.hpp"
 #include "knudsen/common/csv.hpp"
 #include "knudsen/common/error.hpp"
 #include "knudsen/compare/knudsen_layer.hpp"
@@ -251,4 +252,64 @@ TEST_CASE("an abrupt change of dT/dx near a wall is found") {
   CHECK(*r.hot.dTdx_edge.distance > 0.03);
   CHECK(*r.hot.dTdx_edge.distance < 0.12 + 1.0 / 30);
   CHECK_FALSE(r.cold.dTdx_edge.distance);
+}
+
+TEST_CASE("on a BVP solution the heat-flux error vanishes at the differences' order, no layer") {
+  // Garzó–Dufty at e = 0.9, ν̄ = 0.1, T_H/T_C = 2, L/d = 35, solved to 1e-10. Its own q is then
+  // exact to ~1e-10, so the theory's q from the sampled ν, T differs from it only by the error of
+  // the second-order differences: O(h²), a factor 4 per halving of h (measured: 0.060, 0.015,
+  // 0.0037, 0.00093 % at 101 … 801 points).
+  conduction::Parameters parameters;
+  parameters.theory = "garzo-dufty";
+  parameters.nu_bar = 0.1;
+  parameters.restitution = 0.9;
+  parameters.temperature_ratio = 2.0;
+  bvp::SolverOptions options;
+  options.tolerance = 1e-10;
+  const conduction::Result solved = conduction::solve(parameters, options);
+  const auto model = theory::make_closure(
+      "garzo-dufty",
+      {.restitution = 0.9, .diameter = 1.0 / 35, .radial_distribution = "carnahan-starling"});
+  const conduction::ConductionProblem problem(parameters);
+  const auto sampled = [&](int points) {
+    Profile p;
+    p.q = std::vector<double>{};
+    for (int i = 0; i < points; ++i) {
+      const double x = 0.05 + 0.9 * i / (points - 1.0);
+      const conduction::State s = conduction::state_at(problem, solved.solution, x);
+      p.x.push_back(x);
+      p.nu.push_back(s.nu);
+      p.T.push_back(s.T);
+      p.q->push_back(s.q);
+    }
+    return p;
+  };
+  // q changes sign in this inelastic profile (the hot wall heats, dissipation cools): a percentage
+  // is undefined at its zero, so compare where |q| is at least a fifth of its largest value.
+  const auto largest_error = [&](const Profile& p) {
+    const TheoryFlux flux = theory_heat_flux(*model, p);
+    double q_largest = 0.0;
+    for (double q : *p.q) q_largest = std::max(q_largest, std::abs(q));
+    double largest = 0.0;
+    for (std::size_t i = 0; i < p.x.size(); ++i) {
+      if (std::abs((*p.q)[i]) >= 0.2 * q_largest) {
+        largest = std::max(largest, std::abs((*flux.q_error_percent)[i]));
+      }
+    }
+    return largest;
+  };
+  double previous = 0.0;
+  for (int points : {101, 201, 401, 801}) {
+    const double error = largest_error(sampled(points));
+    CAPTURE(points);
+    CAPTURE(error);
+    if (previous > 0.0) CHECK(previous / error == doctest::Approx(4.0).epsilon(0.2));
+    previous = error;
+  }
+  CHECK(previous < 2e-3);  // percent, at h = 0.9/800
+  // At the paper's 28 strips the error is that of the differences, far below a layer's.
+  const LayerReport r = analyse_knudsen_layers(*model, sampled(28));
+  CHECK_FALSE(r.cold.error_edge.distance);
+  CHECK_FALSE(r.hot.error_edge.distance);
+  CHECK(std::abs(*r.interior_error_percent) < 0.5);
 }

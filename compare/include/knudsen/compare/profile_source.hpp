@@ -1,5 +1,6 @@
 #pragma once
-// Profiles from a file: a CSV (as written by `knudsen md --csv`, or the user's own measurements).
+// Profiles from a file: a knudsen md run file (HDF5), a CSV as `knudsen md --csv` writes it, or
+// the user's own measurements as CSV.
 
 #include <optional>
 #include <string>

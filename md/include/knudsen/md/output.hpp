@@ -12,6 +12,13 @@
 
 namespace knudsen::md {
 
+// The profile quantities in the order of the files' columns (those measured, then their *_se).
+inline constexpr const char* profile_quantities[] = {"nu", "T", "q", "q_kin", "q_coll", "gamma"};
+
+// The comment lines that head a profiles table: the scene's parameters (first, in the form
+// "knudsen md <scene>: N = …, nu_bar = …, e = …, L/d = [x, y, z], seed = …"), units, definitions.
+std::vector<std::string> profile_comments(const Scene& scene);
+
 // The reported strips (wall-adjacent ones left out), columns x, nu, T, q, q_kin, q_coll, gamma
 // (those measured) then their *_se, in paper units.
 Table profiles_table(const Scene& scene, const RunResults& results);
@@ -27,5 +34,9 @@ void write_summary_json(const std::string& path, const Scene& scene, const RunRe
 // `measurements` (may be null) supplies the raw per-block sums.
 void write_run_hdf5(const std::string& path, const Scene& scene, const RunResults& results,
                     const Measurements* measurements);
+
+// The profiles of a run file, as profiles_table gives them (same columns and comment lines, from
+// the file's /profiles and /scene). InputError naming the file when it is not a knudsen md run.
+Table read_run_profiles(const std::string& path);
 
 }  // namespace knudsen::md

@@ -1,0 +1,86 @@
+// Reading back a run file's profiles (the layout is described in run_file_hdf5.cpp).
+
+#include <hdf5.h>
+
+#include <fmt/format.h>
+
+#include "knudsen/common/error.hpp"
+#include "knudsen/md/output.hpp"
+
+namespace knudsen::md {
+
+namespace {
+
+// Owns an HDF5 identifier; an invalid one is an InputError naming what could not be opened.
+class Opened {
+ public:
+  Opened(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
+    if (id_ < 0) throw InputError(what);
+  }
+  Opened(const Opened&) = delete;
+  Opened& operator=(const Opened&) = delete;
+  ~Opened() { close_(id_); }
+  operator hid_t() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+std::vector<double> read_doubles(hid_t group, const std::string& name, const std::string& path) {
+  const Opened set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose,
+                   fmt::format("{}: no dataset /profiles/{}", path, name));
+  const Opened space(H5Dget_space(set), H5Sclose, fmt::format("{}: /profiles/{}", path, name));
+  if (H5Sget_simple_extent_ndims(space) != 1) {
+    throw InputError(fmt::format("{}: /profiles/{} is not one-dimensional", path, name));
+  }
+  hsize_t size = 0;
+  H5Sget_simple_extent_dims(space, &size, nullptr);
+  std::vector<double> values(size);
+  if (size > 0 &&
+      H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+    throw InputError(fmt::format("{}: cannot read /profiles/{}", path, name));
+  }
+  return values;
+}
+
+std::string read_text(hid_t file, const std::string& name, const std::string& path) {
+  const Opened set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose,
+                   fmt::format("{}: no dataset /{} (not a knudsen md run file?)", path, name));
+  const Opened type(H5Dget_type(set), H5Tclose, fmt::format("{}: /{}", path, name));
+  char* text = nullptr;
+  if (H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) < 0 || text == nullptr) {
+    throw InputError(fmt::format("{}: cannot read /{}", path, name));
+  }
+  std::string result(text);
+  H5free_memory(text);
+  return result;
+}
+
+}  // namespace
+
+Table read_run_profiles(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as InputError, not printed
+  const Opened file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                    fmt::format("cannot open '{}' as an HDF5 file", path));
+  const Scene scene = parse_scene(read_text(file, "scene", path), path);
+  const Opened profiles(H5Gopen2(file, "profiles", H5P_DEFAULT), H5Gclose,
+                        fmt::format("{}: no /profiles group (not a knudsen md run file?)", path));
+  Table table(std::vector<std::string>{}, path);
+  table.comments = profile_comments(scene);
+  table.add_column("x", read_doubles(profiles, "x", path));
+  // The profiles_table order: each measured quantity, then their standard errors.
+  std::vector<std::string> measured;
+  for (const char* name : profile_quantities) {
+    if (H5Lexists(profiles, name, H5P_DEFAULT) > 0) measured.emplace_back(name);
+  }
+  for (const auto& name : measured) table.add_column(name, read_doubles(profiles, name, path));
+  for (const auto& name : measured) {
+    if (H5Lexists(profiles, (name + "_se").c_str(), H5P_DEFAULT) > 0) {
+      table.add_column(name + "_se", read_doubles(profiles, name + "_se", path));
+    }
+  }
+  return table;
+}
+
+}  // namespace knudsen::md
