@@ -42,6 +42,8 @@ nlohmann::json layer_report_json(const compare::LayerReport& report) {
   j["layer_share"] = optional_number(report.layer_share);
   j["layer_share_method"] = report.layer_share_method;
   j["interior_error_percent"] = optional_number(report.interior_error_percent);
+  j["interior_error_uncertainty"] =
+      report.interior_error_percent ? nlohmann::json(report.interior_error_uncertainty) : nullptr;
   if (!report.error_failure.empty()) j["error_edge_failure"] = report.error_failure;
   return j;
 }
@@ -60,9 +62,9 @@ void print_layer_table(std::ostream& out, const compare::LayerReport& report, do
                      compare::mean_free_path_convention);
   if (report.interior_error_percent) {
     out << fmt::format(
-        "interior heat-flux error {:+.2f}%; the layer is where it departs by more than {} "
-        "percentage points\n",
-        *report.interior_error_percent, threshold);
+        "interior heat-flux error {:+.2f}% ± {:.2f}; the layer is where it departs by more than "
+        "{} percentage points\n",
+        *report.interior_error_percent, report.interior_error_uncertainty, threshold);
   }
   out << fmt::format("{:<5} {:<24} {:>12} {:>9} {:>10}  {}\n", "wall", "method", "from wall, L",
                      "± (1 sd)", "l/lambda", "note");

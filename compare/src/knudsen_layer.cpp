@@ -74,6 +74,21 @@ Line theil_sen(const std::vector<double>& x, const std::vector<double>& y,
   return line;
 }
 
+// The spread of re-drawn values: half their central 68% interval (the standard deviation for a
+// normal spread, but not inflated by the occasional draw whose layer ends at a noise dip a strip
+// early). Zero for fewer than two values.
+double robust_spread(std::vector<double> values) {
+  if (values.size() < 2) return 0.0;
+  std::sort(values.begin(), values.end());
+  const auto quantile = [&](double p) {
+    const double position = p * double(values.size() - 1);
+    const std::size_t below = static_cast<std::size_t>(position);
+    const std::size_t above = std::min(below + 1, values.size() - 1);
+    return values[below] + (position - double(below)) * (values[above] - values[below]);
+  };
+  return 0.5 * (quantile(0.8413) - quantile(0.1587));
+}
+
 // One pass of the detector on one realisation of the signal (definition in
 // docs/knudsen-layer.md).
 struct RawDetection {
@@ -291,6 +306,8 @@ EdgePair detect_edges(const Signal& signal, const EdgeCriterion& criterion,
   std::mt19937_64 random(settings.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<double> draws[2];
+  std::vector<double> plateaus;
+  const double centre = 0.5 * (signal.x.front() + signal.x.back());
   std::vector<double> redrawn(n);
   for (int b = 0; b < settings.bootstrap_draws; ++b) {
     if (signal.redraw) {
@@ -300,9 +317,11 @@ EdgePair detect_edges(const Signal& signal, const EdgeCriterion& criterion,
     }
     const RawDetection d = detect_once(signal.x, redrawn, sigma, criterion, settings);
     if (!d.failure.empty()) continue;
+    plateaus.push_back(d.plateau.at(centre));
     for (int w = 0; w < 2; ++w)
       if (d.distance[w]) draws[w].push_back(*d.distance[w]);
   }
+  pair.plateau_uncertainty = robust_spread(plateaus);
   Edge* edges[2] = {&pair.cold, &pair.hot};
   for (int w = 0; w < 2; ++w) {
     Edge& edge = *edges[w];
@@ -311,20 +330,7 @@ EdgePair detect_edges(const Signal& signal, const EdgeCriterion& criterion,
     edge.detected_fraction =
         settings.bootstrap_draws > 0 ? double(draws[w].size()) / settings.bootstrap_draws : 0.0;
     if (!edge.distance) continue;
-    // The spread of the re-drawn edges: half the central 68% interval (the standard deviation
-    // for a normal spread, but not inflated by the occasional draw whose layer ends at a noise
-    // dip a strip early).
-    double spread = 0.0;
-    if (draws[w].size() >= 2) {
-      std::sort(draws[w].begin(), draws[w].end());
-      const auto quantile = [&](double p) {
-        const double position = p * double(draws[w].size() - 1);
-        const std::size_t below = static_cast<std::size_t>(position);
-        const std::size_t above = std::min(below + 1, draws[w].size() - 1);
-        return draws[w][below] + (position - double(below)) * (draws[w][above] - draws[w][below]);
-      };
-      spread = 0.5 * (quantile(0.8413) - quantile(0.1587));
-    }
+    const double spread = robust_spread(draws[w]);
     const double resolution = best.resolution[w] / std::sqrt(12.0);
     edge.uncertainty = std::hypot(spread, resolution);
     if (edge.detected_fraction < 0.5) {
@@ -448,6 +454,7 @@ LayerReport analyse_knudsen_layers(const theory::Closure& closure, const Profile
     report.cold.error_edge = edges.cold;
     report.hot.error_edge = edges.hot;
     report.interior_error_percent = edges.plateau_at_centre;
+    report.interior_error_uncertainty = edges.plateau_uncertainty;
     report.error_failure = edges.failure;
   } else {
     report.error_failure = "the profile has no measured heat flux (column q)";

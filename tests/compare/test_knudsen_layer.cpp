@@ -313,3 +313,25 @@ TEST_CASE("on a BVP solution the heat-flux error vanishes at the differences' or
   CHECK_FALSE(r.hot.error_edge.distance);
   CHECK(std::abs(*r.interior_error_percent) < 0.5);
 }
+
+TEST_CASE("the interior error's uncertainty follows the noise: halving the noise halves it") {
+  const auto model = jenkins();
+  double previous = 0.0;
+  for (double level : {0.02, 0.01, 0.005}) {
+    Profile p = with_layer(sample(), Wall::cold, [](double s) { return s < 0.1 ? 0.3 : 0.1; });
+    p.q_se = std::vector<double>(p.x.size());
+    for (std::size_t i = 0; i < p.x.size(); ++i) (*p.q_se)[i] = level * std::abs((*p.q)[i]);
+    const LayerReport r = analyse_knudsen_layers(*model, p);
+    REQUIRE(r.interior_error_percent);
+    CHECK(*r.interior_error_percent == doctest::Approx(10.0).epsilon(1e-6));
+    CAPTURE(level);
+    CAPTURE(r.interior_error_uncertainty);
+    // A plateau fitted to ~16 interior points, each with a 110·level % error: roughly
+    // 110·level/√16·(a few, for a line's end) — and linear in the noise.
+    CHECK(r.interior_error_uncertainty > 0.1 * 110 * level);
+    CHECK(r.interior_error_uncertainty < 110 * level);
+    if (previous > 0)
+      CHECK(previous / r.interior_error_uncertainty == doctest::Approx(2.0).epsilon(0.25));
+    previous = r.interior_error_uncertainty;
+  }
+}

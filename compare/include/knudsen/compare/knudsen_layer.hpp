@@ -79,6 +79,7 @@ struct EdgePair {
   Edge cold;
   Edge hot;
   std::optional<double> plateau_at_centre;  // the interior trend at the middle of the profile
+  double plateau_uncertainty = 0.0;         // its spread over the noise re-draws (one sd)
   std::string failure;                      // set when no plateau could be established
 };
 
@@ -110,6 +111,7 @@ struct LayerReport {
   std::optional<double> layer_share;
   std::string layer_share_method;                // "error_edge", "rule_2_5" or "" (none)
   std::optional<double> interior_error_percent;  // the error plateau at the middle of the profile
+  double interior_error_uncertainty = 0.0;       // one standard deviation, percentage points
   std::string error_failure;                     // why the error edge could not be examined
   std::vector<double> q_error_percent;           // empty when the profile has no q
   std::vector<double> q_error_se;
