@@ -1,0 +1,512 @@
+#!/usr/bin/python3
+"""What accuracy costs: work-precision measurements of every part, in docs/accuracy-vs-time.md.
+
+    /usr/bin/python3 bench/accuracy_vs_time.py --build build          # everything (~15 min)
+    /usr/bin/python3 bench/accuracy_vs_time.py --build build --quick  # small, for a check
+
+Measures, on this machine:
+  1. BVP: error (against a converged reference) and the solver's own error estimate versus wall
+     time, per collocation order and tolerance, for the paper's Figure 8 cases and two hard cases
+     (from bench_bvp, Google Benchmark medians).
+  2. Heat flux from profiles: the theory's q_x error from the second-order differences versus the
+     strip width (profiles cut from a BVP solution, whose own q is exact), and the detected
+     Knudsen-layer edge and its spread versus the noise of the input and the number of strips
+     (a planted layer of known depth).
+  3. MD: standard errors of T, nu, q, of the interior heat-flux error and of the Knudsen-layer
+     thickness versus collisions per particle and wall time, for nu_bar = 0.05 and 0.15 between
+     thermal walls at T_H/T_C = 2 (e = 1, L/d = 35); whether they fall as 1/sqrt(t); and the cost
+     of each measurement when it is switched on.
+and writes the guide at the top from those fits. Figures (PNG) and the raw results
+(docs/accuracy/results.json) go beside the report. Every number in the report comes from this
+run; rerun the command to regenerate it.
+"""
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run(command, **kw):
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    if result.returncode != 0:
+        raise RuntimeError(f"{' '.join(command)}: status {result.returncode}\n{result.stderr[-2000:]}")
+    return result.stdout, result.stderr
+
+
+def read_csv(path):
+    with open(path) as f:
+        lines = [l for l in f if l.strip() and not l.startswith("#")]
+    names = [n.strip() for n in lines[0].split(",")]
+    data = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def write_csv(path, columns):
+    names = list(columns)
+    with open(path, "w") as f:
+        f.write(",".join(names) + "\n")
+        for row in zip(*[columns[n] for n in names]):
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+
+
+def fit_power(t, y):
+    """y = a t^p by least squares in logs: returns (a, p)."""
+    p, log_a = np.polyfit(np.log(t), np.log(y), 1)
+    return math.exp(log_a), p
+
+
+# ------------------------------------------------------------------------------------------ BVP
+
+def bvp_section(args, out):
+    binary = os.path.join(args.build, "bench", "bench_bvp")
+    repetitions = 3 if args.quick else 7
+    stdout, _ = run([binary, f"--benchmark_repetitions={repetitions}",
+                     "--benchmark_report_aggregates_only=true", "--benchmark_format=json"]
+                    + (["--benchmark_filter=fig8"] if args.quick else []))
+    data = json.loads(stdout)
+    rows = []
+    for b in data["benchmarks"]:
+        if b.get("aggregate_name") != "median":
+            continue
+        # names like "fig8a/garzo-dufty/order6/tol1e-06" (see bench/bvp_benchmark.cpp)
+        name = b["run_name"]
+        rows.append(dict(name=name, time_ms=b["real_time"] * {"ns": 1e-6, "us": 1e-3, "ms": 1}[b["time_unit"]],
+                         error=b.get("error"), estimate=b.get("estimate"), ok=b.get("ok", 1),
+                         nodes=b.get("nodes")))
+    # group by case, order
+    cases = {}
+    for r in rows:
+        parts = r["name"].split("/")
+        case = f"{parts[0]}/{parts[1]}"
+        order = next((int(p[len("order"):]) for p in parts if p.startswith("order")), None)
+        tol = next((float(p[len("tol"):]) for p in parts if p.startswith("tol")), None)
+        r.update(case=case, order=order, tol=tol)
+        cases.setdefault(case, []).append(r)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    markers = {4: "o", 6: "s", 8: "^"}
+    colours = {}
+    for case, rs in sorted(cases.items()):
+        colour = colours.setdefault(case, f"C{len(colours)}")
+        for order in (4, 6, 8):
+            sel = sorted((r for r in rs if r["order"] == order and r["ok"]), key=lambda r: r["time_ms"])
+            if sel:
+                axes[0].loglog([r["time_ms"] for r in sel], [max(r["error"], 1e-16) for r in sel],
+                               marker=markers[order], color=colour, linestyle="-", alpha=0.8,
+                               label=f"{case} order {order}" if order == 6 else None)
+        for r in rs:
+            if r["ok"] and r["error"] and r["estimate"]:
+                axes[1].loglog(r["error"], r["estimate"], markers[r["order"]], color=colour)
+    axes[0].set_xlabel("wall time (ms)")
+    axes[0].set_ylabel("true error (max relative, T and ν)")
+    axes[0].legend(fontsize=6)
+    axes[0].set_title("BVP: error vs time (○ order 4, □ 6, △ 8)", fontsize=9)
+    lo, hi = 1e-15, 1e-2
+    axes[1].plot([lo, hi], [lo, hi], "k--", linewidth=0.8)
+    axes[1].set_xlabel("true error")
+    axes[1].set_ylabel("the solver's error estimate")
+    axes[1].set_title("estimate ≥ true error above the dashed line", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "bvp.png"), dpi=120)
+    plt.close(fig)
+    honest = [r for r in rows if r["ok"] and r["error"] is not None and r["estimate"] is not None]
+    bounded = sum(1 for r in honest if r["estimate"] >= r["error"])
+    return dict(rows=rows, bounded=bounded, compared=len(honest), repetitions=repetitions)
+
+
+# ------------------------------------------------------------------------- heat flux from profiles
+
+def strip_profile(knudsen, work, theory, nu_bar, e, ratio, strips):
+    """A BVP solution (tol 1e-10) at the centres of the interior strips of `strips` strips."""
+    path = os.path.join(work, f"bvp-{theory}-{e}-{strips}.csv")
+    run([knudsen, "bvp", "--theory", theory, "--nu-bar", str(nu_bar), "--e", str(e), "--ratio",
+         str(ratio), "--L-over-d", "35", "--tol", "1e-10", "--points", str(2 * strips + 1), "-o", path])
+    b = read_csv(path)
+    keep = [k for k in range(len(b["x"])) if k % 2 == 1 and 3 <= k <= 2 * strips - 3]
+    return {"x": b["x"][keep], "nu": b["nu"][keep], "T": b["T"][keep], "q": b["q"][keep]}
+
+
+def flux_error(knudsen, work, profile, theory, e):
+    path = os.path.join(work, "p.csv")
+    write_csv(path, profile)
+    out, _ = run([knudsen, "flux", "--theory", theory, "--e", str(e), "--L-over-d", "35", "--input", path])
+    lines = [l for l in out.splitlines() if l and not l.startswith("#")]
+    names = lines[0].split(",")
+    column = names.index("q_error_percent")
+    return np.array([float(l.split(",")[column]) for l in lines[1:]])
+
+
+def layer(knudsen, work, profile, e=1.0, theory="jenkins"):
+    path = os.path.join(work, "l.csv")
+    write_csv(path, profile)
+    out, _ = run([knudsen, "layer", "--theory", theory, "--e", str(e), "--L-over-d", "35",
+                  "--input", path, "--json"])
+    return json.loads(out)
+
+
+def profiles_section(args, out, work):
+    knudsen = args.knudsen
+    # (a) the differences' error vs strip width, on BVP solutions
+    widths = []
+    strip_counts = [10, 15, 20, 30, 45, 60, 90] if not args.quick else [10, 20, 30]
+    for theory, e, ratio in (("jenkins", 1.0, 2.0), ("garzo-dufty", 0.9, 2.0)):
+        for strips in strip_counts:
+            p = strip_profile(knudsen, work, theory, 0.1, e, ratio, strips)
+            err = flux_error(knudsen, work, p, theory, e)
+            big = np.abs(p["q"]) >= 0.2 * np.max(np.abs(p["q"]))  # away from q = 0
+            # The interior (fixed x in [0.25, 0.75]) and the two end points, apart: the end points
+            # (one-sided differences) move towards the walls as the strips narrow.
+            interior = big & (np.abs(p["x"] - 0.5) <= 0.25)
+            ends = big & ((p["x"] == p["x"][0]) | (p["x"] == p["x"][-1]))
+            widths.append(dict(theory=theory, e=e, strips=strips, width=1.0 / strips,
+                               max_error=float(np.max(np.abs(err[interior]))),
+                               end_error=float(np.max(np.abs(err[ends]))) if ends.any() else None))
+    # (b) the planted layer: the theory off by 50% e^{-s/0.05} near the cold wall (edge at
+    # 0.05 ln 10 = 0.115 for the 5-point threshold), noise of q at several levels
+    rng = np.random.default_rng(7)
+    noise_rows = []
+    draws = 10 if args.quick else 40
+    for strips in ([30] if args.quick else [20, 30, 45, 60]):
+        base = strip_profile(knudsen, work, "jenkins", 0.05, 1.0, 2.0, strips)
+        s = base["x"]
+        q_true = base["q"] / (1.0 + 0.5 * np.exp(-s / 0.05))
+        for level in ([0.01, 0.03] if args.quick else [0.0025, 0.005, 0.01, 0.02, 0.03, 0.04]):
+            edges, uncertainties, found = [], [], 0
+            for _ in range(draws):
+                p = dict(base)
+                p["q"] = q_true + level * np.abs(q_true) * rng.standard_normal(len(s))
+                p["q_se"] = level * np.abs(q_true)
+                j = layer(knudsen, work, p)
+                cold = j["walls"]["cold"]
+                if cold["error_edge"] is not None:
+                    found += 1
+                    edges.append(cold["error_edge"])
+                    uncertainties.append(cold["error_edge_uncertainty"])
+            noise_rows.append(dict(strips=strips, noise=level, found=found, draws=draws,
+                                   mean=float(np.mean(edges)) if edges else None,
+                                   spread=float(np.std(edges, ddof=1)) if len(edges) > 1 else None,
+                                   reported=float(np.median(uncertainties)) if uncertainties else None))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for theory in ("jenkins", "garzo-dufty"):
+        rows = [w for w in widths if w["theory"] == theory]
+        axes[0].loglog([w["width"] for w in rows], [w["max_error"] for w in rows], "o-", label=theory)
+    w0 = widths[0]["width"]
+    axes[0].loglog([w0, w0 / 9], [widths[0]["max_error"], widths[0]["max_error"] / 81], "k--",
+                   linewidth=0.8, label="slope 2")
+    axes[0].set_xlabel("strip width Δx/L")
+    axes[0].set_ylabel("largest |q_theory − q| / |q| for 0.25 ≤ x ≤ 0.75 (%)")
+    axes[0].set_title("differences' error on a BVP solution (ν̄ = 0.1, ratio 2)", fontsize=9)
+    axes[0].legend(fontsize=8)
+    for strips in sorted({r["strips"] for r in noise_rows}):
+        rows = [r for r in noise_rows if r["strips"] == strips and r["spread"] is not None]
+        axes[1].plot([100 * r["noise"] for r in rows], [r["spread"] for r in rows], "o-",
+                     label=f"{strips} strips: spread over draws")
+        axes[1].plot([100 * r["noise"] for r in rows], [r["reported"] for r in rows], "x:",
+                     label=f"{strips} strips: reported uncertainty")
+    axes[1].set_xlabel("noise in q (% of q, per strip)")
+    axes[1].set_ylabel("layer edge spread (L)")
+    axes[1].set_title("planted layer, edge at 0.115 L", fontsize=9)
+    axes[1].legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "profiles.png"), dpi=120)
+    plt.close(fig)
+    slopes = {}
+    for theory in ("jenkins", "garzo-dufty"):
+        rows = [w for w in widths if w["theory"] == theory]
+        slopes[theory] = fit_power([w["width"] for w in rows], [w["max_error"] for w in rows])[1]
+    return dict(widths=widths, noise=noise_rows, slopes=slopes)
+
+
+# ------------------------------------------------------------------------------------------- MD
+
+SCENE = """[system]
+L_over_d = [35.0, 35.0, 35.0]
+nu_bar = {nu_bar}
+e = 1.0
+seed = {seed}
+[walls]
+x_low  = {{ type = "thermal", T = 1.0 }}
+x_high = {{ type = "thermal", T = 2.0 }}
+[run]
+equilibrate = {equilibrate}
+collect = {collect}
+[measure]
+strips = 30
+quantities = [{quantities}]
+series_every = 0
+"""
+
+
+def md_run(knudsen, work, nu_bar, collect, equilibrate, quantities='"nu", "T", "q", "gamma", "Z"', seed=1):
+    tag = f"{nu_bar}-{collect}-{seed}-{abs(hash(quantities)) % 10**6}"
+    scene = os.path.join(work, f"md-{tag}.toml")
+    with open(scene, "w") as f:
+        f.write(SCENE.format(nu_bar=nu_bar, seed=seed, equilibrate=equilibrate, collect=collect,
+                             quantities=quantities))
+    csv = os.path.join(work, f"md-{tag}.csv")
+    summary = os.path.join(work, f"md-{tag}.json")
+    run([knudsen, "md", scene, "-o", os.path.join(work, f"md-{tag}.h5"), "--csv", csv,
+         "--summary", summary, "--checkpoint", "0"])
+    return csv, json.load(open(summary))
+
+
+def md_section(args, out, work):
+    knudsen = args.knudsen
+    lengths = [500, 1000, 2000] if args.quick else [1000, 2000, 4000, 8000, 16000]
+    equilibrate = 500 if args.quick else 2000
+    systems = []
+    for nu_bar in (0.05, 0.15):
+        rows = []
+        for collect in lengths:
+            csv, summary = md_run(knudsen, work, nu_bar, collect, equilibrate)
+            p = read_csv(csv)
+            interior = (p["x"] > 0.25) & (p["x"] < 0.75)
+            j = json.loads(run([knudsen, "layer", "--input", csv, "--theory", "jenkins", "--json"])[0])
+            collect_seconds = summary["wall_seconds"] * collect / (collect + equilibrate)
+            row = dict(collect=collect, seconds=collect_seconds, N=summary["N"],
+                       rate=summary["collisions_per_second"],
+                       T_se=float(np.median(p["T_se"][interior] / p["T"][interior])),
+                       nu_se=float(np.median(p["nu_se"][interior] / p["nu"][interior])),
+                       q_se=float(np.median(np.abs(p["q_se"][interior] / p["q"][interior]))),
+                       interior_error=j.get("interior_error_percent"),
+                       interior_error_se=j.get("interior_error_uncertainty"),
+                       failure=j.get("error_edge_failure"))
+            for wall in ("cold", "hot"):
+                w = j["walls"][wall]
+                lam = w["lambda_wall"]
+                row[f"{wall}_edge"] = w["error_edge"]
+                row[f"{wall}_edge_se_lambda"] = (w["error_edge_uncertainty"] / lam
+                                                 if w["error_edge"] is not None and lam else None)
+            rows.append(row)
+        systems.append(dict(nu_bar=nu_bar, rows=rows))
+    # cost of each measurement (nu_bar = 0.05), median of repeats of short runs
+    repeats = 1 if args.quick else 3
+    short = 200 if args.quick else 1000
+    sets = [("none", ""), ("nu", '"nu"'), ("nu, T", '"nu", "T"'), ("nu, T, q", '"nu", "T", "q"'),
+            ("nu, T, q, gamma", '"nu", "T", "q", "gamma"'), ("all (+ Z)", '"nu", "T", "q", "gamma", "Z"')]
+    costs = []
+    for label, quantities in sets:
+        rates = [md_run(knudsen, work, 0.05, short, 100, quantities, seed=s)[1]["collisions_per_second"]
+                 for s in range(1, repeats + 1)]
+        costs.append(dict(measurements=label, rate=statistics.median(rates), rates=rates))
+    # fits: se = a t^p
+    fits = {}
+    for system in systems:
+        rows = system["rows"]
+        t = [r["seconds"] for r in rows]
+        for key in ("T_se", "nu_se", "q_se", "interior_error_se", "cold_edge_se_lambda", "hot_edge_se_lambda"):
+            pts = [(r["seconds"], r[key]) for r in rows if r.get(key)]
+            if len(pts) >= 3:
+                a, p = fit_power([x for x, _ in pts], [y for _, y in pts])
+                fits[f"{system['nu_bar']}/{key}"] = dict(a=a, p=p)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, system in enumerate(systems):
+        rows = system["rows"]
+        t = [r["seconds"] for r in rows]
+        for key, label, marker in (("T_se", "T (relative)", "o"), ("nu_se", "ν (relative)", "s"),
+                                   ("q_se", "q (relative)", "^")):
+            axes[k].loglog(t, [r[key] for r in rows], marker + "-", label=label)
+        pts = [(r["seconds"], r["interior_error_se"] / 100) for r in rows if r.get("interior_error_se")]
+        if pts:
+            axes[k].loglog(*zip(*pts), "d-", label="interior q error (points / 100)")
+        t0, t1 = t[0], t[-1]
+        y0 = rows[0]["T_se"]
+        axes[k].loglog([t0, t1], [y0, y0 * math.sqrt(t0 / t1)], "k--", linewidth=0.8, label="1/√t")
+        axes[k].set_xlabel("wall time of data collection (s, one core)")
+        axes[k].set_ylabel("standard error (median over interior strips)")
+        axes[k].set_title(f"MD, ν̄ = {system['nu_bar']}, walls 1:2, e = 1, N = {rows[0]['N']}", fontsize=9)
+        axes[k].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "md.png"), dpi=120)
+    plt.close(fig)
+    return dict(systems=systems, costs=costs, fits=fits, equilibrate=equilibrate, short=short,
+                repeats=repeats)
+
+
+# ----------------------------------------------------------------------------------------- report
+
+def needed_seconds(fit, target):
+    """Seconds of data collection for a standard error `target` from se = a t^p (p < 0)."""
+    if not fit or fit["p"] >= 0:
+        return None
+    return (target / fit["a"]) ** (1.0 / fit["p"])
+
+
+def report(results, path, quick):
+    b, p, m = results["bvp"], results["profiles"], results["md"]
+    L = []
+    L.append("# What accuracy costs")
+    L.append("")
+    L.append(f"Generated by `/usr/bin/python3 bench/accuracy_vs_time.py --build build{' --quick' if quick else ''}` "
+             f"on this machine ({results['date']}, load average at start {results['load']}); do not edit by "
+             "hand. Figures and raw numbers (`accuracy/results.json`) beside this file.")
+    L.append("")
+    L.append("## Guide: how long to run")
+    L.append("")
+    L.append("Data-collection time on one core, from the fits of the MD standard errors below "
+             "(se = a·t^p) at the paper's L/d = 35 between walls 1:2 at e = 1; add the equilibration "
+             "(a few thousand collisions per particle). With N cores, N independent runs (different "
+             "seeds) each 1/N as long give the same standard errors when averaged; knudsen does not yet "
+             "average runs for you.")
+    L.append("")
+    L.append("| goal | ν̄ = 0.05 | ν̄ = 0.15 |")
+    L.append("|---|---|---|")
+
+    def cell(nu, key, target, scale=1.0):
+        fit = m["fits"].get(f"{nu}/{key}")
+        t = needed_seconds(fit, target)
+        if t is None:
+            return "— (no fit)"
+        rate = next(s for s in m["systems"] if s["nu_bar"] == nu)["rows"][-1]["rate"]
+        N = next(s for s in m["systems"] if s["nu_bar"] == nu)["rows"][-1]["N"]
+        cpp = t * rate * 2 / N
+        return f"{t / 60:.1f} min ({cpp:,.0f} collisions per particle)"
+
+    for key, label, target in (("cold_edge_se_lambda", "layer thickness ±0.5 λ_wall, cold wall", 0.5),
+                               ("hot_edge_se_lambda", "layer thickness ±0.5 λ_wall, hot wall", 0.5),
+                               ("interior_error_se", "interior heat-flux error ±1 percentage point", 1.0),
+                               ("T_se", "T to 0.1% per strip", 1e-3),
+                               ("q_se", "q to 1% per strip", 1e-2)):
+        L.append(f"| {label} | {cell(0.05, key, target)} | {cell(0.15, key, target)} |")
+    L.append("")
+    L.append("The layer thickness's uncertainty includes the resolution of the strips "
+             "(Δx/√12 = 0.0096 L for 30 strips, 0.1 λ_wall at ν̄ = 0.05): below that, more "
+             "strips, not more time, are needed (section 2).")
+    L.append("")
+
+    L.append("## 1. The boundary-value solver")
+    L.append("")
+    L.append(f"`build/bench/bench_bvp` medians of {b['repetitions']} repetitions; true error = largest "
+             "relative error of T and ν against knudsen at tol 1e-11, order 8. The solver's own estimate "
+             f"bounds the true error in {b['bounded']} of {b['compared']} solves.")
+    L.append("")
+    L.append("![BVP error vs time](accuracy/bvp.png)")
+    L.append("")
+    L.append("| case | order | tol | time | nodes | true error | estimate |")
+    L.append("|---|---|---|---|---|---|---|")
+    for r in sorted(b["rows"], key=lambda r: (r["case"], r["order"] or 0, -(r["tol"] or 0))):
+        L.append(f"| {r['case']} | {r['order']} | {r['tol']:.0e} | {r['time_ms']:.3f} ms | "
+                 f"{r['nodes'] if r['nodes'] is not None else '—'} | "
+                 f"{r['error']:.1e} | {r['estimate']:.1e} |" if r["ok"] else
+                 f"| {r['case']} | {r['order']} | {r['tol']:.0e} | failed | | | |")
+    L.append("")
+    L.append("Against scipy's solve_bvp side by side: `docs/bvp-benchmark.md`.")
+    L.append("")
+
+    L.append("## 2. Heat flux from profiles")
+    L.append("")
+    L.append("![profiles](accuracy/profiles.png)")
+    L.append("")
+    L.append("Left: BVP solutions (tol 1e-10, their own q exact) cut at the centres of the interior "
+             "strips; the theory's q from the second-order differences is off by the tabulated "
+             "largest error for 0.25 ≤ x ≤ 0.75 (away from q = 0), and at the two end points "
+             "(one-sided differences, closer to the walls as strips narrow). Fitted slope (interior): " +
+             ", ".join(f"{t} {s:.2f}" for t, s in p["slopes"].items()) + " (2 expected).")
+    L.append("")
+    L.append("| theory | e | strips | Δx/L | largest error, interior | at the end points |")
+    L.append("|---|---|---|---|---|---|")
+    for w in p["widths"]:
+        end = "—" if w["end_error"] is None else f"{w['end_error']:.2e}%"
+        L.append(f"| {w['theory']} | {w['e']} | {w['strips']} | {w['width']:.4f} | {w['max_error']:.2e}% | {end} |")
+    L.append("")
+    L.append("Right: a planted layer (the theory off by 50% e^{−s/0.05} near the cold wall; the 5-point "
+             "threshold is crossed at 0.115 L) with Gaussian noise in q at the given level, re-drawn "
+             "many times: the spread of the detected edge and the median reported uncertainty.")
+    L.append("")
+    L.append("| strips | noise in q | found | mean edge | spread (sd) | reported uncertainty |")
+    L.append("|---|---|---|---|---|---|")
+    for r in p["noise"]:
+        f = lambda v: "—" if v is None else f"{v:.4f}"
+        L.append(f"| {r['strips']} | {100 * r['noise']:.2f}% | {r['found']}/{r['draws']} | {f(r['mean'])} | "
+                 f"{f(r['spread'])} | {f(r['reported'])} |")
+    L.append("")
+
+    L.append("## 3. Molecular dynamics")
+    L.append("")
+    L.append("![MD standard errors](accuracy/md.png)")
+    L.append("")
+    L.append(f"Runs between thermal walls 1:2, e = 1, L/d = 35, 30 strips, all measurements, "
+             f"{m['equilibrate']:,} collisions per particle of equilibration then the tabulated "
+             "collection; standard errors from the engine's block averaging (median over the interior "
+             "strips, relative), the interior heat-flux error's and the layer edges' from "
+             "`knudsen layer` (Jenkins).")
+    L.append("")
+    for system in m["systems"]:
+        L.append(f"**ν̄ = {system['nu_bar']}** (N = {system['rows'][0]['N']:,})")
+        L.append("")
+        L.append("| collisions per particle | collection time | T se | ν se | q se | interior q error | edge se cold | edge se hot |")
+        L.append("|---|---|---|---|---|---|---|---|")
+        for r in system["rows"]:
+            ie = ("—" if r["interior_error"] is None else
+                  f"{r['interior_error']:+.1f} ± {r['interior_error_se']:.1f}%")
+            ec = "—" if r["cold_edge_se_lambda"] is None else f"{r['cold_edge_se_lambda']:.2f} λ"
+            eh = "—" if r["hot_edge_se_lambda"] is None else f"{r['hot_edge_se_lambda']:.2f} λ"
+            L.append(f"| {r['collect']:,} | {r['seconds']:.1f} s | {100 * r['T_se']:.3f}% | "
+                     f"{100 * r['nu_se']:.3f}% | {100 * r['q_se']:.2f}% | {ie} | {ec} | {eh} |")
+        L.append("")
+    L.append("Fitted exponents p of se ∝ t^p (−0.5 for independent samples):")
+    L.append("")
+    L.append("| quantity | ν̄ = 0.05 | ν̄ = 0.15 |")
+    L.append("|---|---|---|")
+    for key in ("T_se", "nu_se", "q_se", "interior_error_se", "cold_edge_se_lambda", "hot_edge_se_lambda"):
+        cells = [f"{m['fits'][f'{nu}/{key}']['p']:.2f}" if f"{nu}/{key}" in m["fits"] else "—"
+                 for nu in (0.05, 0.15)]
+        L.append(f"| {key} | {cells[0]} | {cells[1]} |")
+    L.append("")
+    L.append(f"Cost of each measurement (ν̄ = 0.05, walls 1:2, e = 1; median of {m['repeats']} runs of "
+             f"{m['short']:,} collisions per particle; the machine's load moves these by tens of "
+             "per cent — `bench/md_instructions.sh` gives load-independent instruction counts):")
+    L.append("")
+    L.append("| measurements on | pair collisions/s | relative |")
+    L.append("|---|---|---|")
+    base = m["costs"][0]["rate"]
+    for c in m["costs"]:
+        L.append(f"| {c['measurements']} | {c['rate'] / 1e6:.3f} M | {c['rate'] / base:.2f} |")
+    L.append("")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(L) + "\n")
+    os.replace(path + ".tmp", path)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
+    parser.add_argument("--quick", action="store_true", help="small sizes, to check the script")
+    parser.add_argument("--docs", default=os.path.join(ROOT, "docs"))
+    args = parser.parse_args()
+    args.knudsen = os.path.join(args.build, "cli", "knudsen")
+    out = os.path.join(args.docs, "accuracy")
+    os.makedirs(out, exist_ok=True)
+    started = time.time()
+    results = dict(date=time.strftime("%Y-%m-%d %H:%M"), load=os.getloadavg()[0])
+    with tempfile.TemporaryDirectory() as work:
+        results["bvp"] = bvp_section(args, out)
+        print(f"accuracy_vs_time.py: BVP done ({time.time() - started:.0f} s)", flush=True)
+        results["profiles"] = profiles_section(args, out, work)
+        print(f"accuracy_vs_time.py: profiles done ({time.time() - started:.0f} s)", flush=True)
+        results["md"] = md_section(args, out, work)
+        print(f"accuracy_vs_time.py: MD done ({time.time() - started:.0f} s)", flush=True)
+    results["seconds"] = time.time() - started
+    with open(os.path.join(out, "results.json"), "w") as f:
+        json.dump(results, f, indent=1)
+    path = os.path.join(args.docs, "accuracy-vs-time.md")
+    report(results, path, args.quick)
+    print(f"accuracy_vs_time.py: wrote {path} in {results['seconds'] / 60:.1f} min")
+
+
+if __name__ == "__main__":
+    main()
