@@ -176,11 +176,14 @@ RawDetection detect_once(const std::vector<double>& x, const std::vector<double>
       };
       result.distance[w].reset();
       result.note[w].clear();
-      if (sigma[index(0)] > threshold) {
+      // Noise larger than the signal: the point nearest the wall is noisier than the threshold
+      // and its departure is not significant (within two standard errors of the plateau).
+      if (sigma[index(0)] > threshold && departure(0) < 2.0 * sigma[index(0)]) {
         result.note[w] = fmt::format(
             "the noise near the wall (standard error {:.3g}) exceeds the detection threshold "
-            "({:.3g}): the data cannot resolve the layer",
-            sigma[index(0)], threshold);
+            "({:.3g}) and the departure there ({:.3g}) is not significant: the data cannot "
+            "resolve the layer",
+            sigma[index(0)], threshold, departure(0));
         continue;
       }
       std::size_t k = 0;
