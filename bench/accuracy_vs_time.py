@@ -360,8 +360,7 @@ def report(results, path, quick):
     L.append("Data-collection time on one core, from the fits of the MD standard errors below "
              "(se = a·t^p) at the paper's L/d = 35 between walls 1:2 at e = 1; add the equilibration "
              "(a few thousand collisions per particle). With N cores, N independent runs (different "
-             "seeds) each 1/N as long give the same standard errors when averaged; knudsen does not yet "
-             "average runs for you.")
+             "seeds) each 1/N as long give the same standard errors when averaged with `knudsen combine`.")
     L.append("")
     L.append("| goal | ν̄ = 0.05 | ν̄ = 0.15 |")
     L.append("|---|---|---|")

@@ -2,6 +2,7 @@
 add_executable(knudsen
   main.cpp
   bvp_command.cpp
+  combine_command.cpp
   flux_command.cpp
   layer_command.cpp
   layer_report.cpp

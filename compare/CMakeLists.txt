@@ -2,7 +2,7 @@
 # error, the Knudsen-layer thickness at each wall, and MD against the BVP.
 knudsen_add_library(compare
   SOURCES src/profile_flux.cpp src/knudsen_layer.cpp src/profile_source.cpp
-          src/reduced_domain.cpp src/md_vs_bvp.cpp
+          src/reduced_domain.cpp src/md_vs_bvp.cpp src/combine.cpp
   DEPENDS knudsen::conduction knudsen::md knudsen::theory knudsen::common
   PRIVATE_DEPENDS fmt::fmt)
 

@@ -13,7 +13,7 @@ knudsen_add_test(test_common SOURCES common/test_csv.cpp common/test_atomic_file
 knudsen_add_test(test_theory SOURCES theory/test_radial_distribution.cpp theory/test_closures.cpp
                  DEPENDS knudsen::theory)
 knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp compare/test_knudsen_layer.cpp
-                 compare/test_reduced_domain.cpp
+                 compare/test_reduced_domain.cpp compare/test_combine.cpp
                  DEPENDS knudsen::compare knudsen::common)
 target_compile_definitions(test_compare PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 knudsen_add_test(test_bvp SOURCES bvp/test_scheme_and_mesh.cpp bvp/test_standard_problems.cpp
@@ -42,3 +42,5 @@ add_test(NAME cli_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare.s
                                   $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})
 add_test(NAME examples_reproduce COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_reproduce.sh
                                          $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_combine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_combine.sh
+                                  $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})

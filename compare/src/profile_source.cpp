@@ -35,9 +35,13 @@ bool is_hdf5(const std::string& path) {
 
 }  // namespace
 
-ProfileFile read_profile_file(const std::string& path) {
+Table read_profile_table(const std::string& path) {
   // A knudsen md run file gives the same table, with the same comment lines, as its CSV.
-  const Table table = is_hdf5(path) ? md::read_run_profiles(path) : read_csv(path);
+  return is_hdf5(path) ? md::read_run_profiles(path) : read_csv(path);
+}
+
+ProfileFile read_profile_file(const std::string& path) {
+  const Table table = read_profile_table(path);
   ProfileFile file;
   file.profile = profile_from_table(table);
   file.description = path;

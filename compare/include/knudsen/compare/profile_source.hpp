@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "knudsen/common/csv.hpp"
 #include "knudsen/compare/profile_flux.hpp"
 
 namespace knudsen::compare {
@@ -21,6 +22,8 @@ struct ProfileFile {
 // InputError naming the file (and line and column) when it cannot be read or fails the checks of
 // profile_from_table.
 ProfileFile read_profile_file(const std::string& path);
+// The file's table as read (a run file's profiles, or the CSV), before the profile checks.
+Table read_profile_table(const std::string& path);
 Profile read_profile(const std::string& path);
 
 // The value to use for a parameter that both the command line and the file may give: the command
