@@ -17,7 +17,6 @@ knudsen_add_library(bvp
     src/shooting.cpp
   DEPENDS knudsen::common
   PRIVATE_DEPENDS fmt::fmt SUNDIALS::kinsol_shared SUNDIALS::cvodes_shared
-                  SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared
                   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
                   SUNDIALS::nvecserial_shared)
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <fmt/format.h>
 
+#include "band_lu.hpp"
 #include "dense_lu.hpp"
 #include "knudsen/common/error.hpp"
 
@@ -20,18 +22,14 @@ bool all_finite(std::span<const double> v) {
   return true;
 }
 
-// Inner Newton iteration on the stage equations: converged when the scaled stage residual is at
-// round-off level, or when the last correction was so small that the next would be below it; when
-// its quadratic convergence stalls above round-off (slopes with rounding noise, as a closure next
-// to a pole), accepted at the noise tolerance, and the outer Newton judges the consequence.
-constexpr double stage_residual_tolerance = 1e-13;
-constexpr double stage_correction_tolerance = 1e-10;
-constexpr double stage_noise_tolerance = 1e-6;
-constexpr int max_stage_iterations = 12;
+// The condensed nodal system: left conditions first and right ones last make it banded.
+detail::BandShape band_shape(int n, int k, int N) {
+  return {static_cast<long>(n) * (N + 1), k + n - 1, 2 * n - 1 - k};
+}
 
 // The Jacobian of the interior stage equations, M = I − h (Ã_interior ⊗ J), J the slopes'
 // Jacobians at the interior stages (row-major, (s − 2)n square).
-void stage_matrix(const Scheme& scheme, int n, double h, const double* JZ, std::span<double> M) {
+void stage_matrix(const Scheme& scheme, int n, double h, const double* JZ, double* M) {
   const int m = scheme.interior_stages(), size = m * n;
   for (int kk = 0; kk < m; ++kk) {
     for (int ll = 0; ll < m; ++ll) {
@@ -64,185 +62,46 @@ Collocation::Collocation(const Problem& problem, const Scheme& scheme, std::vect
                                    i + 1, mesh_[i + 1], mesh_[i]));
     }
   }
-  node_f_.resize((N_ + 1) * n_);
-  node_J_.resize((N_ + 1) * n_ * n_);
-  stage_y_.resize(N_ * m_ * n_);
-  stage_f_.resize(N_ * m_ * n_);
-  stage_J_.resize(N_ * m_ * n_ * n_);
-  sensitivity_.resize(std::size_t(N_) * m_ * n_ * 2 * n_);
-  const int block = m_ * n_;
-  work_matrix_.resize(std::max(1, block * block));
-  work_vector_.resize(std::max(1, block));
-  work_rhs_.resize(std::max(1, block * 2 * n_));
-  work_pivots_.resize(std::max(1, block));
+  const std::size_t N = N_, n = n_, block = std::size_t(m_) * n_;
+  node_f_.resize((N + 1) * n);
+  node_J_.resize((N + 1) * n * n);
+  stage_f_.resize(N * block);
+  stage_J_.resize(N * block * n);
+  factor_stage_J_.resize(stage_J_.size());
+  stage_lu_.resize(N * block * block);
+  stage_pivots_.resize(N * block);
+  sensitivity_.resize(N * block * 2 * n);
+  band_.resize(band_shape(n_, k_, N_).storage());
+  band_pivots_.resize((N + 1) * n);
+  boundary_jacobian_.resize(std::max(1, std::max(k_, n_ - k_) * n_));
+  work_.resize(size());
 }
 
 bool Collocation::same_as_last(std::span<const double> u) const {
   return last_valid_ && std::memcmp(u.data(), last_u_.data(), u.size() * sizeof(double)) == 0;
 }
 
-bool Collocation::evaluate_nodes(std::span<const double> u) {
+bool Collocation::evaluate(std::span<const double> u) {
+  const int n = n_;
   for (int i = 0; i <= N_; ++i) {
-    std::span<double> f(node_f_.data() + i * n_, n_);
-    problem_->rhs_jacobian(mesh_[i], u.subspan(i * n_, n_), f,
-                           std::span<double>(node_J_.data() + i * n_ * n_, n_ * n_));
+    std::span<double> f(node_f_.data() + i * n, n);
+    problem_->rhs_jacobian(mesh_[i], u.subspan(i * n, n), f,
+                           std::span<double>(node_J_.data() + i * n * n, n * n));
     if (!all_finite(f)) return false;
   }
-  return true;
-}
-
-void Collocation::predict_stages(int i, std::span<const double> u, Predictor predictor) {
-  const int n = n_;
-  const double* ya = u.data() + i * n;
-  const double* yb = ya + n;
-  double* Z = stage_y_.data() + std::size_t(i) * m_ * n;
-  switch (predictor) {
-    case Predictor::sensitivity: {  // first order in the change of the nodal values
-      const double* S = sensitivity_.data() + std::size_t(i) * m_ * n * 2 * n;
-      const double* Z0 = sensitivity_stages_.data() + std::size_t(i) * m_ * n;
-      const double* ya0 = sensitivity_u_.data() + i * n;
-      const double* yb0 = ya0 + n;
-      for (int r = 0; r < m_ * n; ++r) {
-        double z = Z0[r];
-        for (int q = 0; q < n; ++q) {
-          z += S[r * 2 * n + q] * (ya[q] - ya0[q]) + S[r * 2 * n + n + q] * (yb[q] - yb0[q]);
-        }
-        Z[r] = z;
-      }
-      return;
-    }
-    case Predictor::previous:  // the stage values of the last evaluation (or of sample())
-      return;
-    case Predictor::hermite: {  // cubic Hermite interpolation of the nodal values and slopes
-      const double h = mesh_[i + 1] - mesh_[i];
-      const double* fa = node_f_.data() + i * n;
-      const double* fb = fa + n;
-      for (int kk = 0; kk < m_; ++kk) {
-        const double t = scheme_->c(kk + 1);
-        const double h00 = (1 + 2 * t) * (1 - t) * (1 - t), h10 = t * (1 - t) * (1 - t);
-        const double h01 = t * t * (3 - 2 * t), h11 = t * t * (t - 1);
-        for (int c = 0; c < n; ++c) {
-          Z[kk * n + c] = h00 * ya[c] + h01 * yb[c] + h * (h10 * fa[c] + h11 * fb[c]);
-        }
-      }
-      return;
-    }
-    case Predictor::linear:  // straight line between the nodal values
-      for (int kk = 0; kk < m_; ++kk) {
-        const double t = scheme_->c(kk + 1);
-        for (int c = 0; c < n; ++c) Z[kk * n + c] = (1 - t) * ya[c] + t * yb[c];
-      }
-      return;
-  }
-}
-
-bool Collocation::solve_stages(int i, std::span<const double> u) {
-  const int n = n_, m = m_, s = s_;
-  const double x = mesh_[i], h = mesh_[i + 1] - mesh_[i];
-  const double* ya = u.data() + i * n;
-  const double* yb = ya + n;
-  const double* fa = node_f_.data() + i * n;
-  const double* fb = fa + n;
-  double* Z = stage_y_.data() + std::size_t(i) * m * n;
-  double* FZ = stage_f_.data() + std::size_t(i) * m * n;
-  double* JZ = stage_J_.data() + std::size_t(i) * m * n * n;
-
-  // The part of the stage equations that does not depend on interior slopes.
-  const auto fixed_part = [&](int kk, int c) {
-    const int j = kk + 1;
-    return (1 - scheme_->c(j)) * ya[c] + scheme_->c(j) * yb[c] +
-           h * (scheme_->a_tilde(j, 0) * fa[c] + scheme_->a_tilde(j, s - 1) * fb[c]);
-  };
-  const auto evaluate = [&]() {
-    for (int kk = 0; kk < m; ++kk) {
-      std::span<double> f(FZ + kk * n, n);
-      problem_->rhs_jacobian(x + scheme_->c(kk + 1) * h, std::span<const double>(Z + kk * n, n), f,
-                             std::span<double>(JZ + kk * n * n, n * n));
+  const double* Z = u.data() + nodal_size();
+  for (int i = 0; i < N_; ++i) {
+    const double h = mesh_[i + 1] - mesh_[i];
+    for (int kk = 0; kk < m_; ++kk) {
+      const std::size_t at = std::size_t(i) * m_ + kk;
+      std::span<double> f(stage_f_.data() + at * n, n);
+      problem_->rhs_jacobian(mesh_[i] + scheme_->c(kk + 1) * h,
+                             std::span<const double>(Z + at * n, n), f,
+                             std::span<double>(stage_J_.data() + at * n * n, n * n));
       if (!all_finite(f)) return false;
     }
-    return true;
-  };
-
-  if (scheme_->explicit_stages()) {
-    for (int kk = 0; kk < m; ++kk) {
-      for (int c = 0; c < n; ++c) Z[kk * n + c] = fixed_part(kk, c);
-    }
-    return evaluate();
   }
-
-  const int size = m * n;
-  std::span<double> M(work_matrix_.data(), size * size);
-  std::span<double> G(work_vector_.data(), size);
-  std::span<int> pivots(work_pivots_.data(), size);
-  std::vector<double>& saved = work_stage_;
-  saved.resize(size);
-  // Scaled stage residual G(Z) into G; its max-norm.
-  const auto stage_residual = [&]() {
-    double worst = 0.0;
-    for (int kk = 0; kk < m; ++kk) {
-      const int j = kk + 1;
-      for (int c = 0; c < n; ++c) {
-        double sum = 0.0, magnitude = 0.0;
-        for (int ll = 0; ll < m; ++ll) {
-          const double term = scheme_->a_tilde(j, ll + 1) * FZ[ll * n + c];
-          sum += term;
-          magnitude += std::abs(term);
-        }
-        const double g = Z[kk * n + c] - fixed_part(kk, c) - h * sum;
-        G[kk * n + c] = g;
-        worst = std::max(worst, std::abs(g) / (1.0 + std::abs(Z[kk * n + c]) + h * magnitude));
-      }
-    }
-    return worst;
-  };
-  // Newton on the stage equations from the current Z, halving a step that does not reduce the
-  // stage residual (or leaves the problem's domain).
-  const auto iterate = [&]() {
-    if (!evaluate()) return false;
-    double worst = stage_residual(), previous = INFINITY;
-    for (int iteration = 0; iteration < max_stage_iterations; ++iteration) {
-      if (worst <= stage_residual_tolerance) return true;
-      stage_matrix(*scheme_, n, h, JZ, M);
-      if (!detail::lu_factor(M, size, pivots)) return false;
-      detail::lu_solve(M, size, pivots, G, 1);
-      std::copy(Z, Z + size, saved.begin());
-      double correction = 0.0;
-      for (int r = 0; r < size; ++r) {
-        correction = std::max(correction, std::abs(G[r]) / (1.0 + std::abs(Z[r])));
-      }
-      std::vector<double> step(G.begin(), G.end());
-      bool accepted = false;
-      for (double damping = 1.0; damping > 1e-3; damping *= 0.5) {
-        for (int r = 0; r < size; ++r) Z[r] = saved[r] - damping * step[r];
-        if (!evaluate()) continue;
-        const double next = stage_residual();
-        if (next < worst || (damping == 1.0 && correction <= stage_correction_tolerance)) {
-          worst = next;
-          accepted = true;
-          break;
-        }
-      }
-      if (!accepted) return worst <= stage_noise_tolerance;
-      if (correction <= stage_correction_tolerance && iteration > 0) return true;
-      // Quadratic convergence stopped above round-off: the slopes carry noise (a closure
-      // evaluated near a pole in double precision). Accept at that level; the outer Newton's
-      // stagnation test then decides whether the tolerance can be met.
-      if (iteration > 1 && worst > 0.5 * previous && worst <= stage_noise_tolerance) return true;
-      previous = worst;
-    }
-    return worst <= stage_noise_tolerance;
-  };
-
-  // First the cheapest good predictor, then more robust ones.
-  Predictor first = sensitivity_valid_    ? Predictor::sensitivity
-                    : stages_initialised_ ? Predictor::previous
-                                          : Predictor::hermite;
-  for (Predictor predictor : {first, Predictor::hermite, Predictor::linear}) {
-    predict_stages(i, u, predictor);
-    if (iterate()) return true;
-    if (predictor == Predictor::linear) break;
-  }
-  return false;
+  return true;
 }
 
 bool Collocation::residual(std::span<const double> u, std::span<double> F) {
@@ -251,22 +110,33 @@ bool Collocation::residual(std::span<const double> u, std::span<double> F) {
     return true;
   }
   last_valid_ = false;
-  if (!all_finite(u) || !evaluate_nodes(u)) return false;
-  for (int i = 0; i < N_; ++i) {
-    if (!solve_stages(i, u)) return false;
-  }
-  stages_initialised_ = true;
+  if (!all_finite(u) || !evaluate(u)) return false;
   const int n = n_, s = s_, m = m_;
   problem_->left_boundary(u.first(n), F.first(k_));
+  const double* Z = u.data() + nodal_size();
+  double* G = F.data() + nodal_size();
   for (int i = 0; i < N_; ++i) {
     const double h = mesh_[i + 1] - mesh_[i];
     const double* ya = u.data() + i * n;
+    const double* yb = ya + n;
     const double* fa = node_f_.data() + i * n;
+    const double* fb = fa + n;
     const double* FZ = stage_f_.data() + std::size_t(i) * m * n;
     for (int c = 0; c < n; ++c) {
-      double sum = scheme_->b(0) * fa[c] + scheme_->b(s - 1) * fa[n + c];
+      double sum = scheme_->b(0) * fa[c] + scheme_->b(s - 1) * fb[c];
       for (int kk = 0; kk < m; ++kk) sum += scheme_->b(kk + 1) * FZ[kk * n + c];
-      F[k_ + i * n + c] = (ya[n + c] - ya[c]) / h - sum;
+      F[k_ + i * n + c] = (yb[c] - ya[c]) / h - sum;
+    }
+    const double* Zi = Z + std::size_t(i) * m * n;
+    double* Gi = G + std::size_t(i) * m * n;
+    for (int kk = 0; kk < m; ++kk) {
+      const int j = kk + 1;
+      const double cj = scheme_->c(j);
+      for (int c = 0; c < n; ++c) {
+        double sum = scheme_->a_tilde(j, 0) * fa[c] + scheme_->a_tilde(j, s - 1) * fb[c];
+        for (int ll = 0; ll < m; ++ll) sum += scheme_->a_tilde(j, ll + 1) * FZ[ll * n + c];
+        Gi[kk * n + c] = Zi[kk * n + c] - (1 - cj) * ya[c] - cj * yb[c] - h * sum;
+      }
     }
   }
   problem_->right_boundary(u.subspan(N_ * n, n), F.subspan(k_ + N_ * n, n - k_));
@@ -277,52 +147,51 @@ bool Collocation::residual(std::span<const double> u, std::span<double> F) {
   return true;
 }
 
-bool Collocation::jacobian(std::span<const double> u, const BandView& J) {
-  if (!same_as_last(u)) {
-    std::vector<double> scratch(size());
-    if (!residual(u, scratch)) return false;
-  }
-  const int n = n_, s = s_, m = m_, size = m * n;
-  // left boundary rows
-  {
-    std::vector<double> dg(std::max(1, k_ * n));
-    problem_->left_boundary_jacobian(u.first(n), dg);
+bool Collocation::factor(std::span<const double> u) {
+  if (!same_as_last(u) && !residual(u, work_)) return false;
+  const int n = n_, s = s_, m = m_, block = m * n;
+  const detail::BandShape shape = band_shape(n_, k_, N_);
+  const long ld = shape.leading_dimension(), smu = shape.stored_upper();
+  const auto J = [&](long row, long column) -> double& {
+    return band_[column * ld + smu + row - column];
+  };
+  std::fill(band_.begin(), band_.end(), 0.0);
+  if (k_ > 0) {
+    problem_->left_boundary_jacobian(u.first(n), boundary_jacobian_);
     for (int r = 0; r < k_; ++r) {
-      for (int q = 0; q < n; ++q) J(r, q) = dg[r * n + q];
+      for (int q = 0; q < n; ++q) J(r, q) = boundary_jacobian_[r * n + q];
     }
   }
-  std::span<double> M(work_matrix_.data(), size * size);
-  std::span<double> B(work_rhs_.data(), size * 2 * n);
-  std::span<int> pivots(work_pivots_.data(), size);
-  std::vector<double> Da(n * n), Db(n * n);
+  const bool explicit_stages = scheme_->explicit_stages();
   for (int i = 0; i < N_; ++i) {
     const double h = mesh_[i + 1] - mesh_[i];
     const double* Ja = node_J_.data() + i * n * n;
     const double* Jb = Ja + n * n;
-    const double* JZ = stage_J_.data() + std::size_t(i) * m * n * n;
-    double* S = sensitivity_.data() + std::size_t(i) * m * n * 2 * n;
-    if (m > 0) {
-      // B = −∂G/∂(y_a, y_b);  S = M⁻¹ B = dZ/d(y_a, y_b)
-      for (int kk = 0; kk < m; ++kk) {
-        const int j = kk + 1;
-        const double ca = 1 - scheme_->c(j), cb = scheme_->c(j);
-        const double ta = h * scheme_->a_tilde(j, 0), tb = h * scheme_->a_tilde(j, s - 1);
-        for (int p = 0; p < n; ++p) {
-          for (int q = 0; q < n; ++q) {
-            const double identity = p == q ? 1.0 : 0.0;
-            B[(kk * n + p) * 2 * n + q] = ca * identity + ta * Ja[p * n + q];
-            B[(kk * n + p) * 2 * n + n + q] = cb * identity + tb * Jb[p * n + q];
-          }
+    const double* JZ = stage_J_.data() + std::size_t(i) * block * n;
+    double* S = sensitivity_.data() + std::size_t(i) * block * 2 * n;
+    // S = M⁻¹ B with B = −∂G/∂(y_i, y_{i+1}): how the stages follow the nodal values
+    for (int kk = 0; kk < m; ++kk) {
+      const int j = kk + 1;
+      const double ca = 1 - scheme_->c(j), cb = scheme_->c(j);
+      const double ta = h * scheme_->a_tilde(j, 0), tb = h * scheme_->a_tilde(j, s - 1);
+      for (int p = 0; p < n; ++p) {
+        for (int q = 0; q < n; ++q) {
+          const double identity = p == q ? 1.0 : 0.0;
+          S[(kk * n + p) * 2 * n + q] = ca * identity + ta * Ja[p * n + q];
+          S[(kk * n + p) * 2 * n + n + q] = cb * identity + tb * Jb[p * n + q];
         }
       }
-      if (!scheme_->explicit_stages()) {
-        stage_matrix(*scheme_, n, h, JZ, M);
-        if (!detail::lu_factor(M, size, pivots)) return false;
-        detail::lu_solve(M, size, pivots, B, 2 * n);
-      }
-      std::copy(B.begin(), B.end(), S);
+    }
+    if (m > 0 && !explicit_stages) {  // for s = 3, M = I
+      double* M = stage_lu_.data() + std::size_t(i) * block * block;
+      std::span<int> pivots(stage_pivots_.data() + std::size_t(i) * block, block);
+      stage_matrix(*scheme_, n, h, JZ, M);
+      if (!detail::lu_factor(std::span<double>(M, block * block), block, pivots)) return false;
+      detail::lu_solve(std::span<const double>(M, block * block), block, pivots,
+                       std::span<double>(S, block * 2 * n), 2 * n);
     }
     // D_a = −I/h − b_0 J_a − Σ_k b_k J_k S_k,a ;  D_b = I/h − b_{s−1} J_b − Σ_k b_k J_k S_k,b
+    const long row0 = k_ + i * n;
     for (int p = 0; p < n; ++p) {
       for (int q = 0; q < n; ++q) {
         const double identity = p == q ? 1.0 / h : 0.0;
@@ -339,82 +208,95 @@ bool Collocation::jacobian(std::span<const double> u, const BandView& J) {
           da -= bk * sa;
           db -= bk * sb;
         }
-        Da[p * n + q] = da;
-        Db[p * n + q] = db;
-      }
-    }
-    const long row0 = k_ + i * n;
-    for (int p = 0; p < n; ++p) {
-      for (int q = 0; q < n; ++q) {
-        J(row0 + p, i * n + q) = Da[p * n + q];
-        J(row0 + p, (i + 1) * n + q) = Db[p * n + q];
+        J(row0 + p, i * n + q) = da;
+        J(row0 + p, (i + 1) * n + q) = db;
       }
     }
   }
-  // right boundary rows
-  {
-    const int rows = n - k_;
-    std::vector<double> dg(std::max(1, rows * n));
-    problem_->right_boundary_jacobian(u.subspan(N_ * n, n), dg);
-    for (int r = 0; r < rows; ++r) {
-      for (int q = 0; q < n; ++q) J(k_ + N_ * n + r, N_ * n + q) = dg[r * n + q];
+  if (n - k_ > 0) {
+    problem_->right_boundary_jacobian(u.subspan(N_ * n, n), boundary_jacobian_);
+    for (int r = 0; r < n - k_; ++r) {
+      for (int q = 0; q < n; ++q) J(k_ + N_ * n + r, N_ * n + q) = boundary_jacobian_[r * n + q];
     }
   }
-  sensitivity_u_.assign(u.begin(), u.end());
-  sensitivity_stages_ = stage_y_;
-  sensitivity_valid_ = m > 0;
-  return true;
+  std::copy(stage_J_.begin(), stage_J_.end(), factor_stage_J_.begin());
+  return detail::band_factor(shape, band_, band_pivots_);
+}
+
+void Collocation::solve(std::span<const double> b, std::span<double> x) {
+  const int n = n_, m = m_, block = m * n, nodal = nodal_size();
+  const bool explicit_stages = scheme_->explicit_stages();
+  std::copy(b.begin(), b.end(), x.begin());
+  double* w = x.data() + nodal;  // first M⁻¹ b_G, then the stage corrections
+  for (int i = 0; i < N_; ++i) {
+    double* wi = w + std::size_t(i) * block;
+    if (m > 0 && !explicit_stages) {
+      detail::lu_solve(
+          std::span<const double>(stage_lu_.data() + std::size_t(i) * block * block, block * block),
+          block, std::span<const int>(stage_pivots_.data() + std::size_t(i) * block, block),
+          std::span<double>(wi, block), 1);
+    }
+    // the stage rows eliminated from the rows of F_i: b_F − ∂F/∂Z M⁻¹ b_G, ∂F/∂Z_k = −b_k J_k
+    const double* JZ = factor_stage_J_.data() + std::size_t(i) * block * n;
+    double* row = x.data() + k_ + i * n;
+    for (int kk = 0; kk < m; ++kk) {
+      const double bk = scheme_->b(kk + 1);
+      const double* Jk = JZ + kk * n * n;
+      for (int p = 0; p < n; ++p) {
+        double sum = 0.0;
+        for (int r = 0; r < n; ++r) sum += Jk[p * n + r] * wi[kk * n + r];
+        row[p] += bk * sum;
+      }
+    }
+  }
+  detail::band_solve(band_shape(n_, k_, N_), band_, band_pivots_, x.first(nodal));
+  for (int i = 0; i < N_; ++i) {  // δZ = M⁻¹ b_G + S (δy_i, δy_{i+1})
+    const double* S = sensitivity_.data() + std::size_t(i) * block * 2 * n;
+    const double* dy = x.data() + i * n;
+    double* wi = w + std::size_t(i) * block;
+    for (int r = 0; r < block; ++r) {
+      double sum = 0.0;
+      for (int q = 0; q < 2 * n; ++q) sum += S[r * 2 * n + q] * dy[q];
+      wi[r] += sum;
+    }
+  }
 }
 
 void Collocation::residual_weights(std::span<const double> u, std::span<double> weights) {
-  if (!same_as_last(u)) {  // the slopes at the nodes are all it takes
-    last_valid_ = false;
-    if (!all_finite(u) || !evaluate_nodes(u)) {
-      std::fill(weights.begin(), weights.end(), 1.0);
-      return;
-    }
-  }
-  const int n = n_;
   std::fill(weights.begin(), weights.end(), 1.0);
+  if (!same_as_last(u) && !residual(u, work_)) return;
+  const int n = n_, nodal = nodal_size();
   for (int i = 0; i < N_; ++i) {
+    const double h = mesh_[i + 1] - mesh_[i];
     for (int c = 0; c < n; ++c) {
       const double f = std::max(std::abs(node_f_[i * n + c]), std::abs(node_f_[(i + 1) * n + c]));
       weights[k_ + i * n + c] = 1.0 / (1.0 + f);
+    }
+    for (int r = 0; r < m_ * n; ++r) {
+      const std::size_t at = std::size_t(i) * m_ * n + r;
+      weights[nodal + at] = 1.0 / (h * (1.0 + std::abs(stage_f_[at])));
     }
   }
 }
 
 std::vector<double> Collocation::sample(
-    const std::function<void(double, std::span<double>)>& guess) {
+    const std::function<void(double, std::span<double>)>& guess) const {
   std::vector<double> u(size());
   for (int i = 0; i <= N_; ++i) guess(mesh_[i], std::span<double>(u.data() + i * n_, n_));
+  double* Z = u.data() + nodal_size();
   for (int i = 0; i < N_; ++i) {
     const double h = mesh_[i + 1] - mesh_[i];
     for (int kk = 0; kk < m_; ++kk) {
       guess(mesh_[i] + scheme_->c(kk + 1) * h,
-            std::span<double>(stage_y_.data() + (std::size_t(i) * m_ + kk) * n_, n_));
+            std::span<double>(Z + (std::size_t(i) * m_ + kk) * n_, n_));
     }
   }
-  stages_initialised_ = m_ > 0;
-  sensitivity_valid_ = false;
-  last_valid_ = false;
   return u;
 }
 
-void Collocation::copy_stages(const Collocation& other) {
-  if (other.mesh_ != mesh_ || other.s_ != s_) return;
-  stage_y_ = other.stage_y_;
-  stages_initialised_ = other.stages_initialised_;
-  sensitivity_valid_ = false;
-  last_valid_ = false;
-}
-
 Solution Collocation::solution(std::span<const double> u) {
-  if (!same_as_last(u)) {
-    std::vector<double> scratch(size());
-    if (!residual(u, scratch)) {
-      throw SolverError("the collocation equations cannot be evaluated at the final iterate");
-    }
+  if (!same_as_last(u) && !residual(u, work_)) {
+    throw SolverError("the collocation equations cannot be evaluated at the final iterate");
   }
   const int n = n_, s = s_, m = m_;
   std::vector<double> slopes(std::size_t(N_) * s * n);
@@ -424,7 +306,8 @@ Solution Collocation::solution(std::span<const double> u) {
     std::copy_n(stage_f_.data() + std::size_t(i) * m * n, m * n, out + n);
     std::copy_n(node_f_.data() + (i + 1) * n, n, out + (s - 1) * n);
   }
-  return Solution(*scheme_, n, mesh_, std::vector<double>(u.begin(), u.end()), std::move(slopes));
+  return Solution(*scheme_, n, mesh_, std::vector<double>(u.begin(), u.begin() + nodal_size()),
+                  std::move(slopes));
 }
 
 std::vector<double> residual_indicator(const Problem& problem, const Solution& solution) {

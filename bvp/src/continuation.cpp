@@ -23,7 +23,6 @@ bool tangent(const Family& family, double lambda, double step, const Solution& s
   std::vector<double> F0(u.size()), F1(u.size());
   if (!here.residual(u, F0)) return false;
   Collocation there(*there_problem, scheme, solution.mesh());
-  there.copy_stages(here);
   if (!there.residual(u, F1)) return false;
   derivative.resize(u.size());
   for (std::size_t i = 0; i < u.size(); ++i) derivative[i] = -(F1[i] - F0[i]) / step;

@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
 #include <sundials/sundials_version.h>
-#include <sunlinsol/sunlinsol_band.h>
-#include <sunmatrix/sunmatrix_band.h>
 
 #include "sundials_context.hpp"
 
@@ -72,13 +72,18 @@ void silent_kinsol_errors(int, const char*, const char*, char*, void*) {}
 
 }  // namespace
 
+// KINSOL drives the iteration; the linear algebra is the system's own (for the collocation
+// equations: stage condensation and a band LU). KINSOL sees it through a SUNLinearSolver of
+// "direct" type whose setup and solve call the system, and a placeholder SUNMatrix (KINSOL's
+// matrix-based interface requires one; the factorisation lives in the system).
 struct Newton::Impl {
   detail::SundialsContext context;
-  int size = -1, lower = -1, upper = -1;
-  N_Vector u = nullptr, uscale = nullptr, fscale = nullptr, work = nullptr, work2 = nullptr;
+  int size = -1;
+  N_Vector u = nullptr, uscale = nullptr, fscale = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   void* kinsol = nullptr;
+  std::vector<double> rhs;  // −F for a correction
 
   // Set for the duration of one KINSol call.
   NonlinearSystem* system = nullptr;
@@ -91,7 +96,7 @@ struct Newton::Impl {
     if (kinsol) KINFree(&kinsol);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
-    for (N_Vector* v : {&u, &uscale, &fscale, &work, &work2}) {
+    for (N_Vector* v : {&u, &uscale, &fscale}) {
       if (*v) N_VDestroy(*v);
       *v = nullptr;
     }
@@ -100,18 +105,28 @@ struct Newton::Impl {
   }
 
   void prepare(NonlinearSystem& s) {
-    if (s.size() == size && s.lower_bandwidth() == lower && s.upper_bandwidth() == upper) return;
+    if (s.size() == size) return;
     release();
     size = s.size();
-    lower = s.lower_bandwidth();
-    upper = s.upper_bandwidth();
+    rhs.resize(size);
     u = N_VNew_Serial(size, context);
     uscale = N_VClone(u);
     fscale = N_VClone(u);
-    work = N_VClone(u);
-    work2 = N_VClone(u);
-    A = SUNBandMatrix(size, upper, lower, context);
-    LS = SUNLinSol_Band(u, A, context);
+    A = SUNMatNewEmpty(context);
+    A->ops->getid = [](SUNMatrix) { return SUNMATRIX_CUSTOM; };
+    A->ops->zero = [](SUNMatrix) { return 0; };  // the system assembles its own matrix
+    A->ops->destroy = [](SUNMatrix matrix) { SUNMatFreeEmpty(matrix); };
+    LS = SUNLinSolNewEmpty(context);
+    LS->content = this;
+    LS->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+    LS->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+    LS->ops->initialize = [](SUNLinearSolver) { return 0; };
+    LS->ops->setup = [](SUNLinearSolver, SUNMatrix) { return 0; };  // done in the Jacobian call
+    LS->ops->solve = &Impl::kinsol_solve;
+    LS->ops->free = [](SUNLinearSolver solver) {
+      SUNLinSolFreeEmpty(solver);
+      return 0;
+    };
     kinsol = KINCreate(context);
     KINInit(kinsol, &Impl::kinsol_residual, u);
     KINSetUserData(kinsol, this);
@@ -128,25 +143,10 @@ struct Newton::Impl {
     return {N_VGetArrayPointer(v), static_cast<std::size_t>(N_VGetLength(v))};
   }
 
-  BandView band() const {
-    return {SUNBandMatrix_Data(A), static_cast<long>(SUNBandMatrix_LDim(A)),
-            static_cast<long>(SUNBandMatrix_StoredUpperBandwidth(A))};
-  }
-
-  // J(x) into A and its LU factorisation; false if J cannot be evaluated or is singular.
-  bool factor(NonlinearSystem& s, std::span<const double> x) {
-    SUNMatZero(A);
-    if (!s.jacobian(x, band())) return false;
-    return SUNLinSolSetup(LS, A) == 0;
-  }
-
   // x = −J⁻¹ b with the current factorisation.
-  void newton_correction(std::span<const double> b, std::span<double> x) {
-    auto rhs = view(work2);
+  void newton_correction(NonlinearSystem& s, std::span<const double> b, std::span<double> x) {
     for (std::size_t i = 0; i < b.size(); ++i) rhs[i] = -b[i];
-    N_Vector solution = N_VMake_Serial(static_cast<sunindextype>(x.size()), x.data(), context);
-    SUNLinSolSolve(LS, A, solution, work2, 0.0);
-    N_VDestroy(solution);
+    s.solve(rhs, x);
   }
 
   static int kinsol_residual(N_Vector x, N_Vector F, void* data) {
@@ -159,12 +159,21 @@ struct Newton::Impl {
     }
   }
 
-  static int kinsol_jacobian(N_Vector x, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) {
+  static int kinsol_jacobian(N_Vector x, N_Vector, SUNMatrix, void* data, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(data);
     try {
-      const BandView band{SUNBandMatrix_Data(J), static_cast<long>(SUNBandMatrix_LDim(J)),
-                          static_cast<long>(SUNBandMatrix_StoredUpperBandwidth(J))};
-      return self->system->jacobian(view(x), band) ? 0 : -1;
+      return self->system->factor(view(x)) ? 0 : -1;  // not evaluable or singular
+    } catch (...) {
+      self->error = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int kinsol_solve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+    auto* self = static_cast<Impl*>(solver->content);
+    try {
+      self->system->solve(view(b), view(x));
+      return 0;
     } catch (...) {
       self->error = std::current_exception();
       return -1;
@@ -203,18 +212,17 @@ Newton::~Newton() = default;
 
 bool Newton::solve_linear(NonlinearSystem& system, std::span<const double> u,
                           std::span<double> rhs) {
-  impl_->prepare(system);
-  if (!impl_->factor(system, u)) return false;
+  if (!system.factor(u)) return false;
   std::vector<double> b(rhs.begin(), rhs.end());
-  for (double& v : b) v = -v;
-  impl_->newton_correction(b, rhs);  // −J⁻¹(−rhs) = J⁻¹ rhs
+  system.solve(b, rhs);
   return true;
 }
 
 namespace {
 
 // Deuflhard's NLEQ-ERR (Newton Methods for Nonlinear Problems, 2004, Sec. 3.3), error-based
-// damping with the restricted monotonicity test. `factor` and `correction` wrap the band solver.
+// damping with the restricted monotonicity test. `factor` and `correction` wrap the system's linear
+// solver.
 template <class Factor, class Correction>
 bool damped_newton(NonlinearSystem& system, std::vector<double>& u, const NewtonOptions& options,
                    double initial_damping, NewtonReport& report, Factor&& factor,
@@ -320,9 +328,9 @@ NewtonReport Newton::solve(NonlinearSystem& system, std::vector<double>& u,
   NewtonReport report;
   const std::vector<double> initial = u;
   const std::size_t N = u.size();
-  const auto factor = [&](std::span<const double> x) { return impl.factor(system, x); };
+  const auto factor = [&](std::span<const double> x) { return system.factor(x); };
   const auto correction = [&](std::span<const double> F, std::span<double> dx) {
-    impl.newton_correction(F, dx);
+    impl.newton_correction(system, F, dx);
   };
 
   std::string kinsol_failure;

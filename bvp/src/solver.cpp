@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -29,7 +30,11 @@ using Clock = std::chrono::steady_clock;
 NewtonOptions newton_options(const SolverOptions& options) {
   NewtonOptions newton = options.newton;
   newton.tolerance = std::max(options.newton_tolerance_factor * options.tolerance, 1e-13);
-  newton.stagnation_tolerance = 0.1 * options.tolerance;
+  // A Newton that stops contracting has reached round-off: accepted below a tenth of the tolerance
+  // or a thousand rounding units, whichever is larger (a component that crosses zero, such as the
+  // conduction problem's heat flux at the centre, is measured absolutely there).
+  newton.stagnation_tolerance =
+      std::max(0.1 * options.tolerance, 1e3 * std::numeric_limits<double>::epsilon());
   return newton;
 }
 

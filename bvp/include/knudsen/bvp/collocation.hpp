@@ -1,16 +1,22 @@
 #pragma once
-// The Lobatto IIIA collocation equations of a Problem on one mesh, condensed to the nodal values.
+// The Lobatto IIIA collocation equations of a Problem on one mesh, and their linear solver.
 //
-// Unknowns u = (y_0, …, y_N), node-major. Rows: the k left boundary conditions, then n rows per
-// interval, then the n − k right boundary conditions. Interval i contributes the averaged defect
+// Unknowns u = (y_0, …, y_N, Z_0, …, Z_{N−1}): the nodal values, node-major, then the s − 2
+// interior stage values of every interval (interval-major, stage-major). Rows, in the same order:
+// the k left boundary conditions, n rows per interval, the n − k right boundary conditions, then
+// the stage equations. Interval i contributes the averaged defect
 //
-//   F_i = (y_{i+1} − y_i)/h − Σ_j b_j f(x_i + c_j h, Y_ij),
+//   F_i = (y_{i+1} − y_i)/h − Σ_j b_j f(x_i + c_j h, Y_ij)
 //
-// whose interior stage values Y_ij are eliminated interval by interval: for given nodal values
-// they solve the stage equations  Y_k = (1 − c_k) y_i + c_k y_{i+1} + h Σ_j ã_kj f_j  (an inner
-// Newton iteration for s ≥ 4; explicit for s = 3, which is bvp4c's scheme). The condensed Jacobian
-// ∂F_i/∂(y_i, y_{i+1}) follows from the implicit-function theorem, so the global matrix is banded
-// with lower bandwidth k + n − 1 and upper bandwidth 2n − 1 − k.
+// and its stage equations G_ik = Z_ik − (1 − c_k) y_i − c_k y_{i+1} − h Σ_j ã_kj f_j (ã = A − c bᵀ;
+// for s = 3 the interior column of ã vanishes and bvp4c's explicit midpoint falls out).
+//
+// Newton iterates on all of them at once, each step one evaluation of f and ∂f/∂y per node and
+// stage. The stages are eliminated from each *linear* system, interval by interval (static
+// condensation): δZ_i = M_i⁻¹(b_G) + S_i (δy_i, δy_{i+1}) with M_i = ∂G_i/∂Z_i, leaving a system
+// for the nodal corrections alone that is banded, with lower bandwidth k + n − 1 and upper
+// bandwidth 2n − 1 − k (band LU with partial pivoting). At a solution this is the same Newton
+// method as eliminating the stages from the nonlinear equations, without an inner iteration.
 
 #include <functional>
 #include <span>
@@ -32,30 +38,26 @@ class Collocation final : public NonlinearSystem {
   const std::vector<double>& mesh() const { return mesh_; }
   const Problem& problem() const { return *problem_; }
   const Scheme& scheme() const { return *scheme_; }
+  // The nodal values are the first nodal_size() entries of u.
+  int nodal_size() const { return n_ * (N_ + 1); }
 
-  int size() const override { return n_ * (N_ + 1); }
-  int lower_bandwidth() const override { return k_ + n_ - 1; }
-  int upper_bandwidth() const override { return 2 * n_ - 1 - k_; }
+  int size() const override { return n_ * (N_ + 1) + N_ * m_ * n_; }
   bool residual(std::span<const double> u, std::span<double> F) override;
-  bool jacobian(std::span<const double> u, const BandView& J) override;
-  // 1/(1 + |f|) on the rows of interval i (f at its two ends), 1 on boundary rows.
+  bool factor(std::span<const double> u) override;
+  void solve(std::span<const double> b, std::span<double> x) override;
+  // 1/(1 + |f|) on the rows of interval i (f at its two ends), 1/(h (1 + |f|)) on its stage rows
+  // (a stage equation is h times a slope), 1 on boundary rows.
   void residual_weights(std::span<const double> u, std::span<double> weights) override;
 
-  // Nodal values of a guess y(x), and its values at the interior stage points as the first
-  // iterate of the stage equations.
-  std::vector<double> sample(const std::function<void(double, std::span<double>)>& guess);
-  // Use another discretisation's stage values (same mesh) as first iterates.
-  void copy_stages(const Collocation& other);
+  // Nodal and interior stage values of a guess y(x).
+  std::vector<double> sample(const std::function<void(double, std::span<double>)>& guess) const;
 
-  // The collocation polynomial at nodal values u (calls residual(u) if u is not the last point).
+  // The collocation polynomial at u (calls residual(u) if u is not the last point evaluated).
   // Throws SolverError if the collocation equations cannot be evaluated at u.
   Solution solution(std::span<const double> u);
 
  private:
-  bool evaluate_nodes(std::span<const double> u);
-  bool solve_stages(int interval, std::span<const double> u);
-  enum class Predictor { sensitivity, previous, hermite, linear };
-  void predict_stages(int interval, std::span<const double> u, Predictor predictor);
+  bool evaluate(std::span<const double> u);
   bool same_as_last(std::span<const double> u) const;
 
   const Problem* problem_;
@@ -63,20 +65,19 @@ class Collocation final : public NonlinearSystem {
   std::vector<double> mesh_;
   int n_, k_, s_, m_, N_;  // components, left conditions, stages, interior stages, intervals
 
-  // At the nodal values of the last successful residual() call:
+  // f and ∂f/∂y at the nodes ((N + 1) × n and × n × n) and the interior stages (N × m × n × …) of
+  // the last evaluated u, with its residual.
   std::vector<double> last_u_, last_F_;
   bool last_valid_ = false;
-  std::vector<double> node_f_, node_J_;              // (N + 1) × n and (N + 1) × n × n
-  std::vector<double> stage_y_, stage_f_, stage_J_;  // N × m × n (× n)
-  bool stages_initialised_ = false;
-  // Stage sensitivities dY/d(y_i, y_{i+1}) (N × mn × 2n) and the point where they were taken: the
-  // first-order predictor of the stage values at the next Newton iterate.
-  std::vector<double> sensitivity_, sensitivity_u_, sensitivity_stages_;
-  bool sensitivity_valid_ = false;
+  std::vector<double> node_f_, node_J_, stage_f_, stage_J_;
 
-  std::vector<double> work_matrix_, work_vector_, work_rhs_;
-  std::vector<int> work_pivots_;
-  std::vector<double> work_stage_;
+  // The factorisation: per interval the LU of M = ∂G/∂Z ((mn)², pivots), S = M⁻¹ ∂(−G)/∂(y_i,
+  // y_{i+1}) (mn × 2n) and the stage Jacobians it was taken with; the condensed band matrix.
+  std::vector<double> stage_lu_, sensitivity_, factor_stage_J_;
+  std::vector<int> stage_pivots_;
+  std::vector<double> band_;
+  std::vector<long> band_pivots_;
+  std::vector<double> boundary_jacobian_, work_;
 };
 
 // Per-interval RMS of the scaled collocation residual |u' − f(x, u)| / (1 + |f|), sampled at the

@@ -1,6 +1,7 @@
 #pragma once
-// Newton's method for F(u) = 0 with a banded Jacobian (SUNBandMatrix + SUNLinSol_Band, LU with
-// partial pivoting inside the band: no dense solve of the whole system).
+// Newton's method for F(u) = 0, with the linear solver the system brings (nonlinear_system.hpp; for
+// the collocation equations a stage condensation and a band LU: no dense solve of the whole
+// system).
 //
 // First SUNDIALS KINSOL with its residual-based line search, one fresh Jacobian per step. Its
 // answer is accepted only after one more (simplified) Newton correction, with KINSOL's last
