@@ -310,29 +310,42 @@ Solution Collocation::solution(std::span<const double> u) {
                   std::move(slopes));
 }
 
-std::vector<double> residual_indicator(const Problem& problem, const Solution& solution) {
-  const int n = solution.components(), N = solution.intervals();
+double interval_residual(const Problem& problem, const Solution& solution, int i) {
+  const int n = solution.components();
   const Scheme& scheme = solution.scheme();
   const auto& t = scheme.sample_points();
   const auto& w = scheme.sample_weights();
   const auto& mesh = solution.mesh();
-  std::vector<double> indicator(N), y(n), dy(n), f(n), sum(n);
-  for (int i = 0; i < N; ++i) {
-    const double h = mesh[i + 1] - mesh[i];
-    std::fill(sum.begin(), sum.end(), 0.0);
-    for (std::size_t q = 0; q < t.size(); ++q) {
-      const double x = mesh[i] + t[q] * h;
-      solution.evaluate(x, y);
-      solution.derivative(x, dy);
-      problem.rhs(x, y, f);
-      for (int c = 0; c < n; ++c) {
-        const double r = (dy[c] - f[c]) / (1.0 + std::abs(f[c]));
-        sum[c] += w[q] * r * r;
-      }
+  constexpr int most = 16;  // components on the stack; larger systems allocate
+  double small[4 * most];
+  std::vector<double> large;
+  double* work = small;
+  if (n > most) {
+    large.resize(4 * n);
+    work = large.data();
+  }
+  const std::span<double> y(work, n), dy(work + n, n), f(work + 2 * n, n), sum(work + 3 * n, n);
+  const double h = mesh[i + 1] - mesh[i];
+  std::fill(sum.begin(), sum.end(), 0.0);
+  for (std::size_t q = 0; q < t.size(); ++q) {
+    const double x = mesh[i] + t[q] * h;
+    solution.evaluate(x, y);
+    solution.derivative(x, dy);
+    problem.rhs(x, y, f);
+    for (int c = 0; c < n; ++c) {
+      const double r = (dy[c] - f[c]) / (1.0 + std::abs(f[c]));
+      sum[c] += w[q] * r * r;
     }
-    double worst = 0.0;
-    for (int c = 0; c < n; ++c) worst = std::max(worst, std::sqrt(sum[c]));
-    indicator[i] = std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
+  }
+  double worst = 0.0;
+  for (int c = 0; c < n; ++c) worst = std::max(worst, std::sqrt(sum[c]));
+  return std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
+}
+
+std::vector<double> residual_indicator(const Problem& problem, const Solution& solution) {
+  std::vector<double> indicator(solution.intervals());
+  for (int i = 0; i < solution.intervals(); ++i) {
+    indicator[i] = interval_residual(problem, solution, i);
   }
   return indicator;
 }

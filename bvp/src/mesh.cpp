@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace knudsen::bvp {
 
@@ -27,6 +28,10 @@ std::vector<double> halved(const std::vector<double>& mesh) {
 }
 
 void grade_mesh(std::vector<double>& mesh, double ratio, double min_interval) {
+  // A ratio met exactly in exact arithmetic must not become a split by the rounding of the node
+  // differences (0.2 − 0.1 against 0.25 − 0.2): that would make a symmetric mesh asymmetric.
+  const double slack = 8 * std::numeric_limits<double>::epsilon() *
+                       std::max(std::abs(mesh.front()), std::abs(mesh.back()));
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<double> graded{mesh.front()};
@@ -36,12 +41,12 @@ void grade_mesh(std::vector<double>& mesh, double ratio, double min_interval) {
       const double h = mesh[k + 1] - mesh[k];
       const double left = k > 0 ? mesh[k] - mesh[k - 1] : h;
       const double right = k + 1 < N ? mesh[k + 2] - mesh[k + 1] : h;
-      if (h >= 2 * min_interval && h > ratio * right && right <= left) {
+      if (h >= 2 * min_interval && h > ratio * right + slack && right <= left) {
         // split towards the small right neighbour
         const double piece = std::max(h > 2 * ratio * right ? ratio * right : h / 2, min_interval);
         graded.push_back(mesh[k + 1] - piece);
         changed = true;
-      } else if (h >= 2 * min_interval && h > ratio * left) {  // towards the small left neighbour
+      } else if (h >= 2 * min_interval && h > ratio * left + slack) {  // towards the small left one
         const double piece = std::max(h > 2 * ratio * left ? ratio * left : h / 2, min_interval);
         graded.push_back(mesh[k] + piece);
         changed = true;

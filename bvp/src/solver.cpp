@@ -80,20 +80,69 @@ double maximum(const std::vector<double>& v) {
   return worst;
 }
 
-// Weighted difference at the coarse nodes between a solution and its halved-mesh counterpart,
-// per coarse node.
-std::vector<double> node_differences(const Solution& coarse, const Solution& fine) {
-  const int n = coarse.components();
-  std::vector<double> difference(coarse.intervals() + 1);
-  for (int i = 0; i <= coarse.intervals(); ++i) {
-    const auto yc = coarse.node(i);
-    const auto yf = fine.node(2 * i);
-    double worst = 0.0;
-    for (int c = 0; c < n; ++c)
-      worst = std::max(worst, std::abs(yc[c] - yf[c]) / (1.0 + std::abs(yf[c])));
-    difference[i] = worst;
+// The differences between a solution and its halved-mesh counterpart, per coarse interval:
+// max |u_h(x) − u_{h/2}(x)| / (1 + |u_{h/2}|) over the finer solution's collocation points —
+// its nodes (every coarse node and midpoint) and its interior stages, where its error between
+// the nodes peaks (the leading term of the interpolation error of Lobatto IIIA collocation has
+// its extrema at the interior Lobatto points and, for even s, vanishes at the midpoint). At a
+// node |u_{h/2}| is its value there, the measure of the nodal error throughout; between the
+// nodes it is the largest |u_{h/2}| on that fine interval, so that a component crossing zero
+// inside an interval (a heat flux of 10³ changing sign) is measured against its size there, not
+// absolutely at the crossing. `nodal` gets the largest difference at each interval's two coarse
+// nodes, `between` the largest elsewhere in it.
+struct Differences {
+  std::vector<double> nodal, between;
+};
+
+Differences differences(const Solution& coarse, const Solution& fine) {
+  const int n = coarse.components(), s = fine.scheme().stages(), N = coarse.intervals();
+  const auto& mesh = fine.mesh();
+  Differences result{std::vector<double>(N, 0.0), std::vector<double>(N, 0.0)};
+  std::vector<double> yc(n), yf(n), local(n);
+  // weighted difference at x against max(|u_{h/2}(x)|, scale)
+  const auto compare = [&](double x, std::span<const double> scale) {
+    coarse.evaluate(x, yc);
+    fine.evaluate(x, yf);
+    double d = 0.0;
+    for (int c = 0; c < n; ++c) {
+      d = std::max(d, std::abs(yc[c] - yf[c]) / (1.0 + std::max(std::abs(yf[c]), scale[c])));
+    }
+    return std::isfinite(d) ? d : INFINITY;
+  };
+  const std::vector<double> none(n, 0.0);
+  for (int i = 0; i < fine.intervals(); ++i) {
+    const int parent = i / 2;
+    const double h = mesh[i + 1] - mesh[i];
+    for (int c = 0; c < n; ++c) {
+      local[c] = std::max(std::abs(fine.node(i)[c]), std::abs(fine.node(i + 1)[c]));
+    }
+    const double at_node = compare(mesh[i], none);
+    if (i % 2 == 0) {  // a coarse node: the end of this coarse interval and of the one before
+      result.nodal[parent] = std::max(result.nodal[parent], at_node);
+      if (parent > 0) result.nodal[parent - 1] = std::max(result.nodal[parent - 1], at_node);
+    } else {  // a coarse midpoint
+      result.between[parent] = std::max(result.between[parent], at_node);
+    }
+    for (int k = 1; k + 1 < s; ++k) {
+      const double d = compare(mesh[i] + fine.scheme().c(k) * h, local);
+      result.between[parent] = std::max(result.between[parent], d);
+    }
   }
-  return difference;
+  result.nodal[N - 1] = std::max(result.nodal[N - 1], compare(mesh.back(), none));
+  return result;
+}
+
+// The residual of the finer solution: its indicator measured on the children of the coarse
+// intervals whose own indicator exceeds `tolerance`, the coarse one elsewhere (which bounds the
+// children's: it falls as h^s); the largest value.
+double finer_residual(const Problem& problem, const Solution& fine,
+                      const std::vector<double>& coarse_indicator, double tolerance) {
+  double worst = 0.0;
+  for (int i = 0; i < fine.intervals(); ++i) {
+    const double coarse = coarse_indicator[i / 2];
+    worst = std::max(worst, coarse <= tolerance ? coarse : interval_residual(problem, fine, i));
+  }
+  return worst;
 }
 
 }  // namespace
@@ -158,12 +207,10 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
   }
 
   double residual = INFINITY, error = INFINITY;
-  // The residual reported is the adapted mesh's: a finer solution's is smaller (it falls as h^s),
-  // so it bounds it without another sweep of f over the finer mesh.
-  const auto accept = [&](Solution accepted, double error_estimate, int adaptations,
-                          std::vector<double> adapted_mesh) {
+  const auto accept = [&](Solution accepted, double error_estimate, double residual_estimate,
+                          int adaptations, std::vector<double> adapted_mesh) {
     statistics.converged = true;
-    statistics.residual_estimate = residual;
+    statistics.residual_estimate = residual_estimate;
     statistics.error_estimate = error_estimate;
     statistics.mesh_adaptations = adaptations;
     statistics.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -171,6 +218,14 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
     accepted.adapted_mesh = std::move(adapted_mesh);
     return accepted;
   };
+  // The target for the residual on the adapted mesh. The returned solution lives on that mesh
+  // halved, where the residual is about 2^s times smaller; it is that solution's residual that
+  // must meet the tolerance (as scipy's and bvp4c's returned solution's does), so the adapted
+  // mesh is held to 2^(s−1) tol — a factor 2 to spare — and the finer solution's residual is
+  // measured wherever the adapted one exceeds tol. Without the error estimate there is no finer
+  // solution: then the adapted mesh's own residual must meet tol.
+  const int s = scheme.residual_order();
+  double target = options.estimate_error ? std::ldexp(tol, s - 1) : tol;
   int coarsenings = 0;
   constexpr int max_coarsenings = 4;
   for (int adaptation = 0;; ++adaptation) {
@@ -180,20 +235,21 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
     residual = maximum(indicator);
     std::vector<double> last_indicator;
     std::vector<double> coarser;
-    if (residual <= tol && coarsenings < max_coarsenings) {
+    if (residual <= target && coarsenings < max_coarsenings) {
       // A guess can come on a mesh finer than needed (a neighbour's solution, a halved mesh):
       // drop the nodes the residual does not need before paying for the error estimate.
-      coarser = adapt_mesh(mesh, indicator, tol, scheme.residual_order(), options.mesh);
+      coarser = adapt_mesh(mesh, indicator, target, s, options.mesh);
     }
-    if (residual > tol) {  // 2. residual control
-      next_mesh = adapt_mesh(mesh, indicator, tol, scheme.residual_order(), options.mesh);
+    if (residual > target) {  // 2. residual control
+      next_mesh = adapt_mesh(mesh, indicator, target, s, options.mesh);
       last_indicator = indicator;
+      for (double& v : last_indicator) v *= tol / target;  // "failing" in the gentle fallback
     } else if (!coarser.empty() && 4 * (coarser.size() - 1) < 3 * (mesh.size() - 1)) {
       next_mesh = std::move(coarser);
       last_indicator.assign(indicator.size(), 0.0);
       ++coarsenings;
     } else if (!options.estimate_error) {
-      return accept(Solution(solution), NAN, adaptation, {});
+      return accept(Solution(solution), NAN, residual, adaptation, {});
     } else {  // 3. error control on the halved mesh
       const Guess from_coarse = guess_from(solution);
       MeshSolve fine = solve_mesh(problem, scheme, halved(mesh), from_coarse.values, newton,
@@ -204,22 +260,45 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
             "estimate: {}",
             2 * (mesh.size() - 1), fine.report.failure));
       }
-      const std::vector<double> difference = node_differences(solution, fine.solution);
+      const Differences difference = differences(solution, fine.solution);
       // plus the finer solution's own algebraic error: about its next Newton correction
-      error = maximum(difference) + fine.report.correction;
-      if (error <= tol) return accept(std::move(fine.solution), error, adaptation, mesh);
-      // The nodal error is global: it is made where the residual is large and carried along, so
-      // it is not reduced by refining where it shows. Tighten the residual target by the factor
-      // the error misses the tolerance by — to the power s/p, the residual falling as h^s and the
+      error =
+          std::max(maximum(difference.nodal), maximum(difference.between)) + fine.report.correction;
+      // The finer solution's residual: measured where the adapted mesh's exceeds tol.
+      const double fine_residual =
+          residual <= tol ? residual : finer_residual(problem, fine.solution, indicator, tol);
+      if (error <= tol && fine_residual <= tol) {
+        return accept(std::move(fine.solution), error, fine_residual, adaptation, mesh);
+      }
+      // The finer residual missed: it fell by less than assumed, residual / fine_residual.
+      if (fine_residual > tol) target = std::min(target, residual * tol / fine_residual);
+      // Where the difference between the nodes exceeds that at the nodes it is the local
+      // interpolation error, O(h^(s+1)): refine that interval by it, expressed as the residual
+      // that would ask for the same split. The nodal error is global: it is made where the
+      // residual is large and carried along, so it is not reduced by refining where it shows
+      // (T9 showed this). Where it dominates, tighten the residual target by the factor the error
+      // misses the tolerance by — to the power s/p, the residual falling as h^s and the nodal
       // error as h^p — and refine on the residual.
-      const double exponent =
-          static_cast<double>(scheme.residual_order()) / static_cast<double>(scheme.order());
-      const double target =
-          std::min(tol, options.mesh.safety * residual * std::pow(tol / error, exponent));
+      std::vector<double> wanted = indicator;
+      double global = 0.0;
+      for (std::size_t i = 0; i < wanted.size(); ++i) {
+        const double local = difference.between[i];
+        if (local > tol && local > 2.0 * difference.nodal[i]) {
+          wanted[i] = std::max(wanted[i], target * std::pow(local / tol, s / (s + 1.0)));
+        } else {
+          global = std::max(global, std::max(local, difference.nodal[i]));
+        }
+      }
+      global += fine.report.correction;
+      if (global > tol) {
+        target =
+            std::min(target, options.mesh.safety * residual *
+                                 std::pow(tol / global, s / static_cast<double>(scheme.order())));
+      }
       MeshOptions refine_only = options.mesh;
       refine_only.max_coarsening = 1.0;
-      next_mesh = adapt_mesh(mesh, indicator, target, scheme.residual_order(), refine_only);
-      last_indicator = indicator;
+      next_mesh = adapt_mesh(mesh, wanted, target, s, refine_only);
+      last_indicator = wanted;
       for (double& v : last_indicator) v *= tol / target;  // "failing" in the gentle fallback
       current.solution = std::move(fine.solution);  // the better interpolant for the next guess
     }

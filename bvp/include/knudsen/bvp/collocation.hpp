@@ -83,5 +83,7 @@ class Collocation final : public NonlinearSystem {
 // Per-interval RMS of the scaled collocation residual |u' − f(x, u)| / (1 + |f|), sampled at the
 // scheme's Gauss points, max over components: the indicator the mesh is refined on.
 std::vector<double> residual_indicator(const Problem& problem, const Solution& solution);
+// The same on interval i alone.
+double interval_residual(const Problem& problem, const Solution& solution, int i);
 
 }  // namespace knudsen::bvp

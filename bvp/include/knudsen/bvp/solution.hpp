@@ -17,12 +17,14 @@ namespace knudsen::bvp {
 
 struct SolveStatistics {
   bool converged = false;
-  // max over intervals and components of the RMS collocation residual |u' − f(x, u)| / (1 + |f|),
-  // on the adapted mesh (the returned solution, on that mesh halved, has a smaller one)
+  // max over intervals and components of the RMS collocation residual |u' − f(x, u)| / (1 + |f|)
+  // of the returned solution: measured on it where the adapted mesh's exceeded the tolerance,
+  // elsewhere the adapted mesh's (which bounds it: it falls as h^s)
   double residual_estimate = 0.0;
-  // Estimated bound on the error of the nodal values, max |Δy| / (1 + |y|): the difference to the
-  // solution on the mesh with every interval halved (the returned solution is the finer one),
-  // plus the finer solution's last Newton correction (its algebraic error).
+  // Estimated bound on the error, max |Δy| / (1 + |y|) over the nodes and interior collocation
+  // points (between the nodes |y| is the largest on the interval): the difference to the
+  // solution on the adapted mesh, of which the returned one is the halving, plus its last Newton
+  // correction (its algebraic error).
   double error_estimate = 0.0;
   int newton_iterations = 0;       // over every Newton solve, all meshes
   int jacobian_evaluations = 0;    // collocation Jacobians assembled and factored

@@ -6,16 +6,22 @@
 //      again on that mesh refined uniformly 4× and 16× (as COLNEW halves its mesh). A Newton
 //      failure on a later mesh is an error: a mesh is never refined on the residual of an
 //      unconverged iteration.
-//   2. Residual control (bvp4c's criterion): the RMS over each interval of the collocation
-//      residual |u' − f(x, u)| / (1 + |f|) must be ≤ tol; otherwise re-mesh by equidistributing it
-//      (mesh.hpp, indicator order s) and go to 1.
+//   2. Residual control (bvp4c's and scipy's criterion, on the solution returned): the RMS over
+//      each interval of the collocation residual |u' − f(x, u)| / (1 + |f|). The returned
+//      solution lives on this mesh halved (step 3), where the residual is about 2^s times
+//      smaller, so this mesh must meet 2^(s−1) tol (tol itself without step 3); otherwise
+//      re-mesh by equidistributing it (mesh.hpp, indicator order s) and go to 1. Intervals far
+//      below it are merged first.
 //   3. Error control: solve again on the mesh with every interval halved, from the interpolant.
-//      The difference at the coarse nodes, max |y_h − y_{h/2}| / (1 + |y|), bounds the error of the
-//      finer solution whenever halving the mesh at least halves the error (for a scheme of order
-//      p it divides it by 2^p asymptotically); the finer solution's last Newton correction is
-//      added. It must be ≤ tol; otherwise the residual target is tightened by the ratio (the nodal
-//      error is global, made where the residual is) and go to 1. The finer solution is returned,
-//      with both estimates.
+//      The difference max |u_h − u_{h/2}| / (1 + |u_{h/2}|) over the finer solution's nodes and
+//      interior stages (where its error between nodes peaks) bounds the finer solution's error
+//      there whenever halving the mesh at least halves the error (asymptotically it divides it by
+//      2^p at the nodes, 2^(s+1) between them); the finer solution's last Newton correction is
+//      added. It must be ≤ tol, and so must the finer solution's residual, measured on the
+//      children of the intervals above tol. The finer solution is returned, with both estimates.
+//      Otherwise: intervals whose difference between the nodes exceeds that at their nodes
+//      (local interpolation error) are refined by it; a nodal error (global, made where the
+//      residual is large) tightens the residual target by (tol/error)^(s/p); go to 1.
 //
 // Every failure is a SolverError that says where it stopped: the residual or error reached, the
 // mesh size, and Newton's reason.
@@ -34,7 +40,7 @@ namespace knudsen::bvp {
 
 struct SolverOptions {
   int order = 6;                  // 4, 6 or 8 (Lobatto IIIA with 3, 4, 5 stages)
-  double tolerance = 1e-6;        // on the residual indicator and on the error estimate
+  double tolerance = 1e-6;        // on the returned solution's residual and error estimate
   bool estimate_error = true;     // step 3 above; without it the error estimate is not computed
   bool refine_on_failure = true;  // the 4× and 16× retries of step 1 (continuation turns them off)
   int max_adaptations = 40;
