@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "band_lu.hpp"
-#include "dense_lu.hpp"
+#include "condensation.hpp"
 #include "knudsen/common/error.hpp"
 
 namespace knudsen::bvp {
@@ -25,23 +25,6 @@ bool all_finite(std::span<const double> v) {
 // The condensed nodal system: left conditions first and right ones last make it banded.
 detail::BandShape band_shape(int n, int k, int N) {
   return {static_cast<long>(n) * (N + 1), k + n - 1, 2 * n - 1 - k};
-}
-
-// The Jacobian of the interior stage equations, M = I − h (Ã_interior ⊗ J), J the slopes'
-// Jacobians at the interior stages (row-major, (s − 2)n square).
-void stage_matrix(const Scheme& scheme, int n, double h, const double* JZ, double* M) {
-  const int m = scheme.interior_stages(), size = m * n;
-  for (int kk = 0; kk < m; ++kk) {
-    for (int ll = 0; ll < m; ++ll) {
-      const double coefficient = -h * scheme.a_tilde(kk + 1, ll + 1);
-      for (int p = 0; p < n; ++p) {
-        for (int q = 0; q < n; ++q) {
-          M[(kk * n + p) * size + ll * n + q] =
-              coefficient * JZ[(ll * n + p) * n + q] + (kk == ll && p == q ? 1.0 : 0.0);
-        }
-      }
-    }
-  }
 }
 
 }  // namespace
@@ -67,10 +50,11 @@ Collocation::Collocation(const Problem& problem, const Scheme& scheme, std::vect
   node_J_.resize((N + 1) * n * n);
   stage_f_.resize(N * block);
   stage_J_.resize(N * block * n);
-  factor_stage_J_.resize(stage_J_.size());
   stage_lu_.resize(N * block * block);
   stage_pivots_.resize(N * block);
   sensitivity_.resize(N * block * 2 * n);
+  stage_bJ_.resize(N * block * n);
+  interval_work_.resize(4 * n * n);
   band_.resize(band_shape(n_, k_, N_).storage());
   band_pivots_.resize((N + 1) * n);
   boundary_jacobian_.resize(std::max(1, std::max(k_, n_ - k_) * n_));
@@ -147,9 +131,25 @@ bool Collocation::residual(std::span<const double> u, std::span<double> F) {
   return true;
 }
 
+namespace {
+
+detail::Tableau tableau_of(const Scheme& scheme) {
+  detail::Tableau t;
+  t.s = scheme.stages();
+  t.explicit_stages = scheme.explicit_stages();
+  for (int j = 0; j < t.s; ++j) {
+    t.c[j] = scheme.c(j);
+    t.b[j] = scheme.b(j);
+    for (int k = 0; k < t.s; ++k) t.a_tilde[j * t.s + k] = scheme.a_tilde(j, k);
+  }
+  return t;
+}
+
+}  // namespace
+
 bool Collocation::factor(std::span<const double> u) {
   if (!same_as_last(u) && !residual(u, work_)) return false;
-  const int n = n_, s = s_, m = m_, block = m * n;
+  const int n = n_, m = m_, block = m * n;
   const detail::BandShape shape = band_shape(n_, k_, N_);
   const long ld = shape.leading_dimension(), smu = shape.stored_upper();
   const auto J = [&](long row, long column) -> double& {
@@ -162,104 +162,62 @@ bool Collocation::factor(std::span<const double> u) {
       for (int q = 0; q < n; ++q) J(r, q) = boundary_jacobian_[r * n + q];
     }
   }
-  const bool explicit_stages = scheme_->explicit_stages();
-  for (int i = 0; i < N_; ++i) {
-    const double h = mesh_[i + 1] - mesh_[i];
-    const double* Ja = node_J_.data() + i * n * n;
-    const double* Jb = Ja + n * n;
-    const double* JZ = stage_J_.data() + std::size_t(i) * block * n;
-    double* S = sensitivity_.data() + std::size_t(i) * block * 2 * n;
-    // S = M⁻¹ B with B = −∂G/∂(y_i, y_{i+1}): how the stages follow the nodal values
-    for (int kk = 0; kk < m; ++kk) {
-      const int j = kk + 1;
-      const double ca = 1 - scheme_->c(j), cb = scheme_->c(j);
-      const double ta = h * scheme_->a_tilde(j, 0), tb = h * scheme_->a_tilde(j, s - 1);
+  const detail::Tableau tableau = tableau_of(*scheme_);
+  double* Da = interval_work_.data();
+  double* Db = Da + n * n;
+  double* work = Db + n * n;
+  bool regular = true;
+  detail::dispatch(n, m, [&](auto size) {
+    for (int i = 0; i < N_ && regular; ++i) {
+      const std::size_t at = i;
+      regular = detail::factor_interval(
+          size, tableau, mesh_[i + 1] - mesh_[i], node_J_.data() + i * n * n,
+          node_J_.data() + (i + 1) * n * n, stage_J_.data() + at * block * n,
+          stage_lu_.data() + at * block * block, stage_pivots_.data() + at * block,
+          sensitivity_.data() + at * block * 2 * n, stage_bJ_.data() + at * block * n, Da, Db,
+          work);
+      const long row0 = k_ + i * n;
       for (int p = 0; p < n; ++p) {
         for (int q = 0; q < n; ++q) {
-          const double identity = p == q ? 1.0 : 0.0;
-          S[(kk * n + p) * 2 * n + q] = ca * identity + ta * Ja[p * n + q];
-          S[(kk * n + p) * 2 * n + n + q] = cb * identity + tb * Jb[p * n + q];
+          J(row0 + p, i * n + q) = Da[p * n + q];
+          J(row0 + p, (i + 1) * n + q) = Db[p * n + q];
         }
       }
     }
-    if (m > 0 && !explicit_stages) {  // for s = 3, M = I
-      double* M = stage_lu_.data() + std::size_t(i) * block * block;
-      std::span<int> pivots(stage_pivots_.data() + std::size_t(i) * block, block);
-      stage_matrix(*scheme_, n, h, JZ, M);
-      if (!detail::lu_factor(std::span<double>(M, block * block), block, pivots)) return false;
-      detail::lu_solve(std::span<const double>(M, block * block), block, pivots,
-                       std::span<double>(S, block * 2 * n), 2 * n);
-    }
-    // D_a = −I/h − b_0 J_a − Σ_k b_k J_k S_k,a ;  D_b = I/h − b_{s−1} J_b − Σ_k b_k J_k S_k,b
-    const long row0 = k_ + i * n;
-    for (int p = 0; p < n; ++p) {
-      for (int q = 0; q < n; ++q) {
-        const double identity = p == q ? 1.0 / h : 0.0;
-        double da = -identity - scheme_->b(0) * Ja[p * n + q];
-        double db = identity - scheme_->b(s - 1) * Jb[p * n + q];
-        for (int kk = 0; kk < m; ++kk) {
-          const double bk = scheme_->b(kk + 1);
-          const double* Jk = JZ + kk * n * n;
-          double sa = 0.0, sb = 0.0;
-          for (int r = 0; r < n; ++r) {
-            sa += Jk[p * n + r] * S[(kk * n + r) * 2 * n + q];
-            sb += Jk[p * n + r] * S[(kk * n + r) * 2 * n + n + q];
-          }
-          da -= bk * sa;
-          db -= bk * sb;
-        }
-        J(row0 + p, i * n + q) = da;
-        J(row0 + p, (i + 1) * n + q) = db;
-      }
-    }
-  }
+  });
+  if (!regular) return false;
   if (n - k_ > 0) {
     problem_->right_boundary_jacobian(u.subspan(N_ * n, n), boundary_jacobian_);
     for (int r = 0; r < n - k_; ++r) {
       for (int q = 0; q < n; ++q) J(k_ + N_ * n + r, N_ * n + q) = boundary_jacobian_[r * n + q];
     }
   }
-  std::copy(stage_J_.begin(), stage_J_.end(), factor_stage_J_.begin());
   return detail::band_factor(shape, band_, band_pivots_);
 }
 
 void Collocation::solve(std::span<const double> b, std::span<double> x) {
   const int n = n_, m = m_, block = m * n, nodal = nodal_size();
   const bool explicit_stages = scheme_->explicit_stages();
-  std::copy(b.begin(), b.end(), x.begin());
+  std::copy(b.begin(), b.begin() + nodal, x.begin());
+  const double* bG = b.data() + nodal;
   double* w = x.data() + nodal;  // first M⁻¹ b_G, then the stage corrections
-  for (int i = 0; i < N_; ++i) {
-    double* wi = w + std::size_t(i) * block;
-    if (m > 0 && !explicit_stages) {
-      detail::lu_solve(
-          std::span<const double>(stage_lu_.data() + std::size_t(i) * block * block, block * block),
-          block, std::span<const int>(stage_pivots_.data() + std::size_t(i) * block, block),
-          std::span<double>(wi, block), 1);
+  detail::dispatch(n, m, [&](auto size) {
+    for (int i = 0; i < N_; ++i) {
+      const std::size_t at = i;
+      detail::condense_interval(size, explicit_stages, stage_lu_.data() + at * block * block,
+                                stage_pivots_.data() + at * block,
+                                stage_bJ_.data() + at * block * n, bG + at * block, w + at * block,
+                                x.data() + k_ + i * n);
     }
-    // the stage rows eliminated from the rows of F_i: b_F − ∂F/∂Z M⁻¹ b_G, ∂F/∂Z_k = −b_k J_k
-    const double* JZ = factor_stage_J_.data() + std::size_t(i) * block * n;
-    double* row = x.data() + k_ + i * n;
-    for (int kk = 0; kk < m; ++kk) {
-      const double bk = scheme_->b(kk + 1);
-      const double* Jk = JZ + kk * n * n;
-      for (int p = 0; p < n; ++p) {
-        double sum = 0.0;
-        for (int r = 0; r < n; ++r) sum += Jk[p * n + r] * wi[kk * n + r];
-        row[p] += bk * sum;
-      }
-    }
-  }
+  });
   detail::band_solve(band_shape(n_, k_, N_), band_, band_pivots_, x.first(nodal));
-  for (int i = 0; i < N_; ++i) {  // δZ = M⁻¹ b_G + S (δy_i, δy_{i+1})
-    const double* S = sensitivity_.data() + std::size_t(i) * block * 2 * n;
-    const double* dy = x.data() + i * n;
-    double* wi = w + std::size_t(i) * block;
-    for (int r = 0; r < block; ++r) {
-      double sum = 0.0;
-      for (int q = 0; q < 2 * n; ++q) sum += S[r * 2 * n + q] * dy[q];
-      wi[r] += sum;
+  detail::dispatch(n, m, [&](auto size) {
+    for (int i = 0; i < N_; ++i) {  // δZ = M⁻¹ b_G + S (δy_i, δy_{i+1})
+      const std::size_t at = i;
+      detail::expand_interval(size, sensitivity_.data() + at * block * 2 * n, x.data() + i * n,
+                              w + at * block);
     }
-  }
+  });
 }
 
 void Collocation::residual_weights(std::span<const double> u, std::span<double> weights) {

@@ -19,6 +19,7 @@
 // method as eliminating the stages from the nonlinear equations, without an inner iteration.
 
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -28,6 +29,33 @@
 #include "knudsen/bvp/solution.hpp"
 
 namespace knudsen::bvp {
+
+namespace detail {
+// An array that is not value-initialised: the collocation arrays are written before they are
+// read, and zero-filling them on every new mesh cost 5% of a solve.
+template <class T>
+class Buffer {
+ public:
+  void resize(std::size_t size) {
+    data_.reset(new T[size]);
+    size_ = size;
+  }
+  T* data() { return data_.get(); }
+  const T* data() const { return data_.get(); }
+  std::size_t size() const { return size_; }
+  T* begin() { return data(); }
+  T* end() { return data() + size_; }
+  const T* begin() const { return data(); }
+  const T* end() const { return data() + size_; }
+  T& operator[](std::size_t i) { return data_[i]; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  operator std::span<T>() { return {data(), size_}; }  // NOLINT: used where a span is wanted
+
+ private:
+  std::unique_ptr<T[]> data_;
+  std::size_t size_ = 0;
+};
+}  // namespace detail
 
 class Collocation final : public NonlinearSystem {
  public:
@@ -69,15 +97,16 @@ class Collocation final : public NonlinearSystem {
   // the last evaluated u, with its residual.
   std::vector<double> last_u_, last_F_;
   bool last_valid_ = false;
-  std::vector<double> node_f_, node_J_, stage_f_, stage_J_;
+  detail::Buffer<double> node_f_, node_J_, stage_f_, stage_J_;
 
   // The factorisation: per interval the LU of M = ∂G/∂Z ((mn)², pivots), S = M⁻¹ ∂(−G)/∂(y_i,
-  // y_{i+1}) (mn × 2n) and the stage Jacobians it was taken with; the condensed band matrix.
-  std::vector<double> stage_lu_, sensitivity_, factor_stage_J_;
-  std::vector<int> stage_pivots_;
-  std::vector<double> band_;
-  std::vector<long> band_pivots_;
-  std::vector<double> boundary_jacobian_, work_;
+  // y_{i+1}) (mn × 2n: how the stages follow the nodal values) and b_k J_k (m × n × n: how the
+  // stage rows enter the rows of F_i once eliminated); then the condensed band matrix.
+  detail::Buffer<double> stage_lu_, sensitivity_, stage_bJ_;
+  detail::Buffer<int> stage_pivots_;
+  detail::Buffer<double> band_;
+  detail::Buffer<long> band_pivots_;
+  detail::Buffer<double> boundary_jacobian_, work_, interval_work_;
 };
 
 // Per-interval RMS of the scaled collocation residual |u' − f(x, u)| / (1 + |f|), sampled at the
