@@ -45,7 +45,7 @@ double Closure::heat_flux(double nu, double T, double dnu_dx, double dT_dx) cons
 }
 
 Coefficients Closure::evaluate(double nu, double T) const {
-  const Reduced r = reduced(Jet::variable(nu));
+  const Reduced r = reduced_to_first_order(nu);
   const double d = diameter_;
   const double sqrt_T = std::sqrt(T);
   const double k_scale = sqrt_T / (d * d);              // K = √T/d² k(ν)

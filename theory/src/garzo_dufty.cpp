@@ -4,6 +4,7 @@
 // Every coefficient was checked against the elastic limit: at e = 1, c* = ζ* = μ_k* = 0 and
 // K = κ0 [(1 + 12νg0/5)²/g0 + 512ν²g0/(25π)], κ0 = (75/64)√(T/π)/d², the Enskog value (= Jenkins).
 
+#include <array>
 #include <numbers>
 
 #include "knudsen/theory/closure.hpp"
@@ -23,26 +24,45 @@ class GarzoDufty final : public Closure {
 
  protected:
   Reduced reduced(const Jet& nu) const override {
-    using namespace garzo_dufty;
     const Jet g0 = radial_distribution().g0(nu);
     const Jet dg0 = radial_distribution().dg0(nu);
+    const auto t = transport(nu, g0, dg0);
+    return {t[0], t[1], pressure(nu, g0), t[2]};
+  }
+
+  Reduced reduced_to_first_order(double v) const override {
+    const auto [g0, dg0] = radial_distribution().g0_and_dg0(v);
+    const auto t = transport(Jet1::variable(v), g0, dg0);
+    const Jet nu = Jet::variable(v);
+    return {t[0].widened(), t[1].widened(), pressure(nu, radial_distribution().g0(nu)),
+            t[2].widened()};
+  }
+
+ private:
+  // eq 21: P = 6ν/(π d³) m T [1 + 2ν(1 + e) g0] = n T p*
+  Jet pressure(const Jet& nu, const Jet& g0) const {
+    return (6.0 / pi) * nu * garzo_dufty::p_star(restitution(), nu, g0);
+  }
+
+  // K, M and γ (reduced) on doubles or jets of either order.
+  template <class S>
+  std::array<S, 3> transport(const S& nu, const S& g0, const S& dg0) const {
+    using namespace garzo_dufty;
     const double e = restitution();
     const double c = c_star(e);
-    const Jet n = (6.0 / pi) * nu;                                    // n d³
-    const Jet collisional = 1.0 + (6.0 / 5.0) * (1.0 + e) * nu * g0;  // 1 + (6/5)ν g0 (1 + e)
-    Reduced r;
+    const S n = (6.0 / pi) * nu;                                    // n d³
+    const S collisional = 1.0 + (6.0 / 5.0) * (1.0 + e) * nu * g0;  // 1 + (6/5)ν g0 (1 + e)
     // eq 8, dT/dx term: K = (75/64) m/(d²√π) √T [κ_k* (1 + (6/5)ν g0(1+e))
     //                                            + (256ν²/(25π)) g0 (1+e)(1 + (7/32)c*)]
-    r.conductivity = (75.0 / (64.0 * sqrt_pi)) *
-                     (kappa_k_star(e, nu, g0) * collisional +
-                      (256.0 / (25.0 * pi)) * (1.0 + e) * (1.0 + 7.0 / 32.0 * c) * nu * nu * g0);
+    const S conductivity = (75.0 / (64.0 * sqrt_pi)) * (kappa_k_star(e, nu, g0) * collisional +
+                                                        (256.0 / (25.0 * pi)) * (1.0 + e) *
+                                                            (1.0 + 7.0 / 32.0 * c) * nu * nu * g0);
     // eq 8, dn/dx term: M = (25/128) m d √π T^{3/2}/ν [μ_k* (1 + (6/5)ν g0(1+e))]
-    r.dn_coefficient = (25.0 * sqrt_pi / 128.0) * mu_k_star(e, nu, g0, dg0) * collisional / nu;
-    // eq 21: P = 6ν/(π d³) m T [1 + 2ν(1 + e) g0] = n T p*
-    r.pressure = n * p_star(e, nu, g0);
+    const S dn_coefficient =
+        (25.0 * sqrt_pi / 128.0) * mu_k_star(e, nu, g0, dg0) * collisional / nu;
     // eq 22: γ = 12ν g0/(d√π) (1 − e²)(1 + (3/32)c*) m n T^{3/2}
-    r.dissipation = (12.0 / sqrt_pi) * (1.0 - e * e) * (1.0 + 3.0 / 32.0 * c) * nu * g0 * n;
-    return r;
+    const S dissipation = (12.0 / sqrt_pi) * (1.0 - e * e) * (1.0 + 3.0 / 32.0 * c) * nu * g0 * n;
+    return {conductivity, dn_coefficient, dissipation};
   }
 };
 

@@ -88,6 +88,11 @@ class Closure {
     Jet dissipation;
   };
   virtual Reduced reduced(const Jet& nu) const = 0;
+  // What evaluate() uses: the same at the independent variable ν, but only K, M and γ's first
+  // ν-derivatives need be computed (their second ones may be NaN): evaluate() returns no more, and
+  // only the pressure's second derivatives enter a Jacobian. The default is reduced(); a closure
+  // overrides it where first-order jets are cheaper.
+  virtual Reduced reduced_to_first_order(double nu) const { return reduced(Jet::variable(nu)); }
 
  private:
   double restitution_;

@@ -5,6 +5,7 @@
 // round-off) rather than finite differences, and cannot drift from the formula they differentiate.
 
 #include <cmath>
+#include <limits>
 
 namespace knudsen::theory {
 
@@ -75,6 +76,65 @@ constexpr Jet compose(const Jet& a, double f0, double f1, double f2) {
 inline Jet pow(const Jet& a, double p) {
   const double f0 = std::pow(a.value, p);
   return compose(a, f0, p * f0 / a.value, p * (p - 1.0) * f0 / (a.value * a.value));
+}
+
+// A first-order jet: value and d/dν only. What the Jacobian of the conduction equations needs of
+// K, M and γ (only the pressure's second derivatives enter it), at about half the arithmetic.
+struct Jet1 {
+  double value = 0.0;
+  double d1 = 0.0;
+
+  constexpr Jet1() = default;
+  constexpr Jet1(double v) : value(v) {}  // NOLINT: a constant is a jet with zero derivative
+  constexpr Jet1(double v, double first) : value(v), d1(first) {}
+
+  static constexpr Jet1 variable(double v) { return {v, 1.0}; }
+  // As a second-order jet whose second derivative was not computed (NaN, so that a use shows).
+  Jet widened() const { return {value, d1, std::numeric_limits<double>::quiet_NaN()}; }
+};
+
+constexpr Jet1 operator-(const Jet1& a) {
+  return {-a.value, -a.d1};
+}
+constexpr Jet1 operator+(const Jet1& a, const Jet1& b) {
+  return {a.value + b.value, a.d1 + b.d1};
+}
+constexpr Jet1 operator-(const Jet1& a, const Jet1& b) {
+  return {a.value - b.value, a.d1 - b.d1};
+}
+constexpr Jet1 operator*(const Jet1& a, const Jet1& b) {
+  return {a.value * b.value, a.d1 * b.value + a.value * b.d1};
+}
+constexpr Jet1 reciprocal(const Jet1& b) {
+  const double r = 1.0 / b.value;
+  return {r, -b.d1 * r * r};
+}
+constexpr Jet1 operator/(const Jet1& a, const Jet1& b) {
+  return a * reciprocal(b);
+}
+constexpr Jet1 operator*(double s, const Jet1& a) {
+  return {s * a.value, s * a.d1};
+}
+constexpr Jet1 operator*(const Jet1& a, double s) {
+  return s * a;
+}
+constexpr Jet1 operator/(const Jet1& a, double s) {
+  return (1.0 / s) * a;
+}
+constexpr Jet1 operator+(const Jet1& a, double s) {
+  return {a.value + s, a.d1};
+}
+constexpr Jet1 operator+(double s, const Jet1& a) {
+  return a + s;
+}
+constexpr Jet1 operator-(const Jet1& a, double s) {
+  return {a.value - s, a.d1};
+}
+constexpr Jet1 operator-(double s, const Jet1& a) {
+  return {s - a.value, -a.d1};
+}
+constexpr Jet1 operator/(double s, const Jet1& a) {
+  return s * reciprocal(a);
 }
 
 }  // namespace knudsen::theory

@@ -42,6 +42,11 @@ class RadialDistribution {
     const auto g = derivatives(nu.value);
     return compose(nu, g[1], g[2], g[3]);
   }
+  // g0 and g0' of the independent variable ν as first-order jets, from one evaluation.
+  std::array<Jet1, 2> g0_and_dg0(double nu) const {
+    const auto g = derivatives(nu);
+    return {Jet1{g[0], g[1]}, Jet1{g[1], g[2]}};
+  }
 };
 
 // Carnahan & Starling (1969), eq 16: g0 = (2 − ν) / (2 (1 − ν)³), with its first three derivatives.
