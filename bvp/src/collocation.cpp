@@ -54,7 +54,7 @@ Collocation::Collocation(const Problem& problem, const Scheme& scheme, std::vect
   stage_pivots_.resize(N * block);
   sensitivity_.resize(N * block * 2 * n);
   stage_bJ_.resize(N * block * n);
-  interval_work_.resize(4 * n * n);
+  interval_work_.resize(2 * n * n);
   band_.resize(band_shape(n_, k_, N_).storage());
   band_pivots_.resize((N + 1) * n);
   boundary_jacobian_.resize(std::max(1, std::max(k_, n_ - k_) * n_));
@@ -165,17 +165,16 @@ bool Collocation::factor(std::span<const double> u) {
   const detail::Tableau tableau = tableau_of(*scheme_);
   double* Da = interval_work_.data();
   double* Db = Da + n * n;
-  double* work = Db + n * n;
   bool regular = true;
   detail::dispatch(n, m, [&](auto size) {
+    detail::Scratch<decltype(size)> scratch(size);
     for (int i = 0; i < N_ && regular; ++i) {
       const std::size_t at = i;
       regular = detail::factor_interval(
-          size, tableau, mesh_[i + 1] - mesh_[i], node_J_.data() + i * n * n,
+          size, scratch, tableau, mesh_[i + 1] - mesh_[i], node_J_.data() + i * n * n,
           node_J_.data() + (i + 1) * n * n, stage_J_.data() + at * block * n,
           stage_lu_.data() + at * block * block, stage_pivots_.data() + at * block,
-          sensitivity_.data() + at * block * 2 * n, stage_bJ_.data() + at * block * n, Da, Db,
-          work);
+          sensitivity_.data() + at * block * 2 * n, stage_bJ_.data() + at * block * n, Da, Db);
       const long row0 = k_ + i * n;
       for (int p = 0; p < n; ++p) {
         for (int q = 0; q < n; ++q) {

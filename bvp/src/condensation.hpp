@@ -18,7 +18,9 @@
 // recovers the stage corrections from the nodal ones.
 
 #include <cmath>
+#include <cstddef>
 #include <utility>
+#include <vector>
 
 namespace knudsen::bvp::detail {
 
@@ -38,48 +40,95 @@ struct Tableau {
   double at(int k, int j) const { return a_tilde[k * s + j]; }
 };
 
-// M's LU (block², row-major; unit lower triangle below the diagonal), pivots (block), S (block ×
-// 2n), bJ (m × n × n) and D_a, D_b (n × n) for one interval; work holds 2n. False if M is
-// singular.
+// Scratch space of one interval: for compile-time sizes the augmented matrix lives in this object
+// (on the caller's stack); otherwise on the heap.
 template <class Size>
-bool factor_interval(Size size, const Tableau& t, double h, const double* __restrict Ja,
-                     const double* __restrict Jb, const double* __restrict JZ,
-                     double* __restrict lu, int* __restrict pivots, double* __restrict S,
-                     double* __restrict bJ, double* __restrict Da, double* __restrict Db,
-                     double* __restrict work) {
-  const int n = size.n, m = size.m, block = m * n, w = 2 * n;
+struct Scratch;
+template <int N, int M>
+struct Scratch<Fixed<N, M>> {
+  explicit Scratch(Fixed<N, M>) {}
+  double augmented[M * N * (M * N + 2 * N)];  // [M | B], row-major
+};
+template <>
+struct Scratch<Dynamic> {
+  explicit Scratch(Dynamic size)
+      : storage(static_cast<std::size_t>(size.m * size.n) * (size.m * size.n + 2 * size.n)),
+        augmented(storage.data()) {}
+  std::vector<double> storage;
+  double* augmented;
+};
+
+// A row of at most `Capacity` values: a local array for compile-time sizes (which the compiler
+// keeps in registers once the fixed-length loops over it are unrolled), a vector otherwise.
+template <class Size, int Capacity>
+class Row {
+ public:
+  explicit Row(int) {}
+  double* data() { return values_; }
+
+ private:
+  double values_[Capacity];
+};
+template <int Capacity>
+class Row<Dynamic, Capacity> {
+ public:
+  explicit Row(int size) : values_(size) {}
+  double* data() { return values_.data(); }
+
+ private:
+  std::vector<double> values_;
+};
+template <class Size>
+constexpr int width_of = 1;  // block + 2n at compile time, for the rows above
+template <int N, int M>
+constexpr int width_of<Fixed<N, M>> = M* N + 2 * N;
+
+// M's LU (block², row-major; unit lower triangle below the diagonal), pivots (block), S (block ×
+// 2n), bJ (m × n × n) and D_a, D_b (n × n) for one interval. False if M is singular.
+template <class Size>
+bool factor_interval(Size size, Scratch<Size>& scratch, const Tableau& t, double h,
+                     const double* __restrict Ja, const double* __restrict Jb,
+                     const double* __restrict JZ, double* __restrict lu, int* __restrict pivots,
+                     double* __restrict S, double* __restrict bJ, double* __restrict Da,
+                     double* __restrict Db) {
+  const int n = size.n, m = size.m, block = m * n, w = 2 * n, width = block + w;
+  double* __restrict A = scratch.augmented;
   for (int kk = 0; kk < m; ++kk) {
     const int j = kk + 1;
     const double ca = 1 - t.c[j], cb = t.c[j];
     const double ta = h * t.at(j, 0), tb = h * t.at(j, t.s - 1);
     for (int p = 0; p < n; ++p) {
-      double* row = S + (kk * n + p) * w;
-      for (int q = 0; q < n; ++q) {
-        row[q] = ta * Ja[p * n + q];
-        row[n + q] = tb * Jb[p * n + q];
+      const int r = kk * n + p;
+      double* row = A + r * width;
+      for (int ll = 0; ll < m; ++ll) {  // M = I − h (Ã_interior ⊗ J_Z)
+        const double coefficient = t.explicit_stages ? 0.0 : -h * t.at(j, ll + 1);
+        const double* Jl = JZ + ll * n * n + p * n;
+        for (int q = 0; q < n; ++q) row[ll * n + q] = coefficient * Jl[q];
       }
-      row[p] += ca;
-      row[n + p] += cb;
+      row[r] += 1.0;
+      for (int q = 0; q < n; ++q) {  // B = −∂G/∂(y_i, y_{i+1})
+        row[block + q] = ta * Ja[p * n + q];
+        row[block + n + q] = tb * Jb[p * n + q];
+      }
+      row[block + p] += ca;
+      row[block + n + p] += cb;
     }
   }
-  if (!t.explicit_stages) {  // for s = 3, M = I and S = B
-    for (int kk = 0; kk < m; ++kk) {
-      for (int p = 0; p < n; ++p) {
-        double* row = lu + (kk * n + p) * block;
-        for (int ll = 0; ll < m; ++ll) {
-          const double coefficient = -h * t.at(kk + 1, ll + 1);
-          const double* Jl = JZ + ll * n * n + p * n;
-          for (int q = 0; q < n; ++q) row[ll * n + q] = coefficient * Jl[q];
-        }
-        row[kk * n + p] += 1.0;
-      }
+  Row<Size, width_of<Size>> copy(width);
+  double* __restrict pivot_row = copy.data();
+  if (t.explicit_stages) {  // for s = 3, M = I and S = B
+    for (int r = 0; r < block; ++r) {
+      for (int c = 0; c < w; ++c) S[r * w + c] = A[r * width + block + c];
     }
-    // Gaussian elimination with partial pivoting on [M | S], the multipliers kept in place.
+  } else {
+    // Gaussian elimination with partial pivoting on [M | B], the multipliers kept in place. Each
+    // update subtracts a copy of the pivot row, zero up to the pivot, over the whole row: no row
+    // aliases another and the loops have a fixed length.
     for (int col = 0; col < block; ++col) {
       int pivot = col;
-      double largest = std::abs(lu[col * block + col]);
+      double largest = std::abs(A[col * width + col]);
       for (int r = col + 1; r < block; ++r) {
-        const double v = std::abs(lu[r * block + col]);
+        const double v = std::abs(A[r * width + col]);
         if (v > largest) {
           largest = v;
           pivot = r;
@@ -88,24 +137,29 @@ bool factor_interval(Size size, const Tableau& t, double h, const double* __rest
       if (!(largest > 0.0) || !std::isfinite(largest)) return false;
       pivots[col] = pivot;
       if (pivot != col) {
-        for (int k = 0; k < block; ++k) std::swap(lu[col * block + k], lu[pivot * block + k]);
-        for (int k = 0; k < w; ++k) std::swap(S[col * w + k], S[pivot * w + k]);
+        for (int k = 0; k < width; ++k) std::swap(A[col * width + k], A[pivot * width + k]);
       }
-      const double inverse = 1.0 / lu[col * block + col];
+      const double inverse = 1.0 / A[col * width + col];
+      for (int k = 0; k < width; ++k) pivot_row[k] = k > col ? A[col * width + k] : 0.0;
       for (int r = col + 1; r < block; ++r) {
-        const double factor = lu[r * block + col] * inverse;
-        lu[r * block + col] = factor;
-        for (int k = col + 1; k < block; ++k) lu[r * block + k] -= factor * lu[col * block + k];
-        for (int k = 0; k < w; ++k) S[r * w + k] -= factor * S[col * w + k];
+        double* target = A + r * width;
+        const double factor = target[col] * inverse;
+        for (int k = 0; k < width; ++k) target[k] -= factor * pivot_row[k];
+        target[col] = factor;
       }
     }
-    for (int r = block - 1; r >= 0; --r) {  // back substitution
+    for (int r = block - 1; r >= 0; --r) {  // back substitution into S
+      const double* Ur = A + r * width;
+      for (int c = 0; c < w; ++c) pivot_row[c] = Ur[block + c];
       for (int k = r + 1; k < block; ++k) {
-        const double factor = lu[r * block + k];
-        for (int c = 0; c < w; ++c) S[r * w + c] -= factor * S[k * w + c];
+        const double factor = Ur[k];
+        for (int c = 0; c < w; ++c) pivot_row[c] -= factor * S[k * w + c];
       }
-      const double inverse = 1.0 / lu[r * block + r];
-      for (int c = 0; c < w; ++c) S[r * w + c] *= inverse;
+      const double inverse = 1.0 / Ur[r];
+      for (int c = 0; c < w; ++c) S[r * w + c] = pivot_row[c] * inverse;
+    }
+    for (int r = 0; r < block; ++r) {
+      for (int c = 0; c < block; ++c) lu[r * block + c] = A[r * width + c];
     }
   }
   for (int kk = 0; kk < m; ++kk) {
@@ -113,19 +167,19 @@ bool factor_interval(Size size, const Tableau& t, double h, const double* __rest
     for (int e = 0; e < n * n; ++e) bJ[kk * n * n + e] = bk * JZ[kk * n * n + e];
   }
   const double b0 = t.b[0], b1 = t.b[t.s - 1], inverse_h = 1.0 / h;
+  double* __restrict P = pivot_row;  // row p of Σ_k b_k J_k S_k
   for (int p = 0; p < n; ++p) {
-    double* Pp = work;  // row p of Σ_k b_k J_k S_k
-    for (int c = 0; c < w; ++c) Pp[c] = 0.0;
+    for (int c = 0; c < w; ++c) P[c] = 0.0;
     for (int kk = 0; kk < m; ++kk) {
       for (int r = 0; r < n; ++r) {
         const double factor = bJ[kk * n * n + p * n + r];
         const double* Sr = S + (kk * n + r) * w;
-        for (int c = 0; c < w; ++c) Pp[c] += factor * Sr[c];
+        for (int c = 0; c < w; ++c) P[c] += factor * Sr[c];
       }
     }
     for (int q = 0; q < n; ++q) {
-      Da[p * n + q] = -b0 * Ja[p * n + q] - Pp[q];
-      Db[p * n + q] = -b1 * Jb[p * n + q] - Pp[n + q];
+      Da[p * n + q] = -b0 * Ja[p * n + q] - P[q];
+      Db[p * n + q] = -b1 * Jb[p * n + q] - P[n + q];
     }
     Da[p * n + p] -= inverse_h;
     Db[p * n + p] += inverse_h;

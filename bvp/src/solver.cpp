@@ -132,6 +132,26 @@ Differences differences(const Solution& coarse, const Solution& fine) {
   return result;
 }
 
+// Whether every odd node is the midpoint of its neighbours (to rounding): the mesh is the halving
+// of the one of its even nodes.
+bool is_halving(const std::vector<double>& mesh) {
+  const std::size_t N = mesh.size() - 1;
+  if (N < 4 || N % 2 != 0) return false;
+  const double slack = 8 * std::numeric_limits<double>::epsilon() *
+                       std::max(std::abs(mesh.front()), std::abs(mesh.back()));
+  for (std::size_t i = 1; i < N; i += 2) {
+    if (std::abs(mesh[i] - 0.5 * (mesh[i - 1] + mesh[i + 1])) > slack) return false;
+  }
+  return true;
+}
+
+std::vector<double> every_other_node(const std::vector<double>& mesh) {
+  std::vector<double> coarse;
+  coarse.reserve(mesh.size() / 2 + 1);
+  for (std::size_t i = 0; i < mesh.size(); i += 2) coarse.push_back(mesh[i]);
+  return coarse;
+}
+
 // The residual of the finer solution: its indicator measured on the children of the coarse
 // intervals whose own indicator exceeds `tolerance`, the coarse one elsewhere (which bounds the
 // children's: it falls as h^s); the largest value.
@@ -233,9 +253,28 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
     std::vector<double> next_mesh;
     const std::vector<double> indicator = residual_indicator(problem, solution);
     residual = maximum(indicator);
+    // 3, the other way round: a mesh that meets tol itself and is the halving of a coarser one
+    // (a uniform first mesh, a neighbour's returned mesh) gets its error estimate from that
+    // coarser mesh, which costs half a solve on this one instead of a solve on this one halved.
+    bool parent_failed = false;
+    if (options.estimate_error && residual <= tol && is_halving(mesh)) {
+      const std::vector<double> parent = every_other_node(mesh);
+      const Guess from_current = guess_from(solution);
+      MeshSolve coarse = solve_mesh(problem, scheme, parent, from_current.values, newton,
+                                    newton_settings, statistics);
+      if (coarse.converged) {
+        const Differences difference = differences(coarse.solution, solution);
+        error = std::max(maximum(difference.nodal), maximum(difference.between)) +
+                current.report.correction;
+        if (error <= tol) {
+          return accept(Solution(solution), error, residual, adaptation, parent);
+        }
+      }
+      parent_failed = true;  // so it is not coarsened back to it
+    }
     std::vector<double> last_indicator;
     std::vector<double> coarser;
-    if (residual <= target && coarsenings < max_coarsenings) {
+    if (residual <= target && coarsenings < max_coarsenings && !parent_failed) {
       // A guess can come on a mesh finer than needed (a neighbour's solution, a halved mesh):
       // drop the nodes the residual does not need before paying for the error estimate.
       coarser = adapt_mesh(mesh, indicator, target, s, options.mesh);

@@ -19,7 +19,9 @@
 //      2^p at the nodes, 2^(s+1) between them); the finer solution's last Newton correction is
 //      added. It must be ≤ tol, and so must the finer solution's residual, measured on the
 //      children of the intervals above tol. The finer solution is returned, with both estimates.
-//      Otherwise: intervals whose difference between the nodes exceeds that at their nodes
+//      A mesh that meets tol itself and is the halving of a coarser one is compared with the
+//      solution on that coarser mesh instead, and returned (half a solve, not a solve on it
+//      halved). Otherwise: intervals whose difference between the nodes exceeds that at their nodes
 //      (local interpolation error) are refined by it; a nodal error (global, made where the
 //      residual is large) tightens the residual target by (tol/error)^(s/p); go to 1.
 //
