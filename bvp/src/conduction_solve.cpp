@@ -178,6 +178,24 @@ bvp::Guess elastic_guess(const ConductionProblem& problem) {
   });
 }
 
+// The discrete problem on two intervals from the elastic profile, Newton to 10⁻⁵: its iterations
+// cost a fifth of those on the guess's ten intervals and it brings the dissipation's dip into the
+// first guess (Fig. 8a: 6 iterations on 10 intervals become 6 on 2 and 2 on 10). Empty if Newton
+// fails there.
+std::optional<bvp::Solution> two_interval_solution(const ConductionProblem& problem,
+                                                   const bvp::Guess& elastic,
+                                                   const bvp::SolverOptions& options) {
+  bvp::Guess coarse = elastic;
+  coarse.mesh = bvp::uniform_mesh(0.0, 1.0, 2);
+  bvp::SolverOptions loose = options;
+  loose.tolerance = 1e-2;  // Newton's tolerance is 10⁻³ of it
+  try {
+    return bvp::solve_on_mesh(problem, coarse, loose);
+  } catch (const SolverError&) {
+    return std::nullopt;
+  }
+}
+
 void add_warnings(const ConductionProblem& problem, Result& result, double tolerance) {
   const Checks& checks = result.checks;
   const double pole = problem.pole();
@@ -264,16 +282,33 @@ Result solve(const Parameters& parameters, const bvp::SolverOptions& options,
       }
     }
   } else {
-    try {
-      // A quick try: when Newton cannot start from a straight line the continuation below is
-      // the cure, not finer meshes.
-      bvp::SolverOptions quick = options;
-      quick.refine_on_failure = false;
-      result.solution = bvp::solve(*problem, elastic_guess(*problem), quick);
-      result.strategy = "Newton from the elastic dilute profile";
-      solved = true;
-    } catch (const SolverError& error) {
-      failures += fmt::format("from the elastic dilute profile: {}; ", error.what());
+    // A quick try: when Newton cannot start from the elastic profile the continuation below is
+    // the cure, not finer meshes.
+    bvp::SolverOptions quick = options;
+    quick.refine_on_failure = false;
+    const bvp::Guess elastic = elastic_guess(*problem);
+    if (std::optional<bvp::Solution> coarse = two_interval_solution(*problem, elastic, options)) {
+      try {
+        bvp::Guess improved = bvp::guess_from(*coarse);
+        improved.mesh = elastic.mesh;
+        result.solution = bvp::solve(*problem, improved, quick);
+        result.solution.statistics.newton_iterations += coarse->statistics.newton_iterations;
+        result.solution.statistics.jacobian_evaluations += coarse->statistics.jacobian_evaluations;
+        result.strategy = "Newton from the elastic dilute profile, solved on 2 intervals first";
+        solved = true;
+      } catch (const SolverError& error) {
+        failures += fmt::format("from the elastic dilute profile solved on 2 intervals: {}; ",
+                                error.what());
+      }
+    }
+    if (!solved) {
+      try {
+        result.solution = bvp::solve(*problem, elastic, quick);
+        result.strategy = "Newton from the elastic dilute profile";
+        solved = true;
+      } catch (const SolverError& error) {
+        failures += fmt::format("from the elastic dilute profile: {}; ", error.what());
+      }
     }
   }
   if (!solved) {

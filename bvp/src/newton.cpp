@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <type_traits>
@@ -133,7 +134,7 @@ struct Newton::Impl {
     KINSetLinearSolver(kinsol, LS, A);
     KINSetJacFn(kinsol, &Impl::kinsol_jacobian);
     KINSetMaxSetupCalls(kinsol, 1);  // a fresh Jacobian every step: quadratic convergence
-    KINSetPrintLevel(kinsol, 0);
+    KINSetPrintLevel(kinsol, std::getenv("KTRACE") ? 1 : 0);
 #if SUNDIALS_VERSION_MAJOR < 7
     KINSetErrHandlerFn(kinsol, silent_kinsol_errors, nullptr);
 #endif
