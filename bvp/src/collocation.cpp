@@ -46,19 +46,29 @@ Collocation::Collocation(const Problem& problem, const Scheme& scheme, std::vect
     }
   }
   const std::size_t N = N_, n = n_, block = std::size_t(m_) * n_;
-  node_f_.resize((N + 1) * n);
-  node_J_.resize((N + 1) * n * n);
-  stage_f_.resize(N * block);
-  stage_J_.resize(N * block * n);
-  stage_lu_.resize(N * block * block);
-  stage_pivots_.resize(N * block);
-  sensitivity_.resize(N * block * 2 * n);
-  stage_bJ_.resize(N * block * n);
-  interval_work_.resize(2 * n * n);
-  band_.resize(band_shape(n_, k_, N_).storage());
-  band_pivots_.resize((N + 1) * n);
-  boundary_jacobian_.resize(std::max(1, std::max(k_, n_ - k_) * n_));
-  work_.resize(size());
+  const std::pair<detail::Buffer<double>*, std::size_t> doubles[] = {
+      {&node_f_, (N + 1) * n},
+      {&node_J_, (N + 1) * n * n},
+      {&stage_f_, N * block},
+      {&stage_J_, N * block * n},
+      {&stage_lu_, N * block * block},
+      {&sensitivity_, N * block * 2 * n},
+      {&stage_bJ_, N * block * n},
+      {&interval_work_, 2 * n * n},
+      {&band_, static_cast<std::size_t>(band_shape(n_, k_, N_).storage())},
+      {&boundary_jacobian_, static_cast<std::size_t>(std::max(1, std::max(k_, n_ - k_) * n_))},
+      {&work_, static_cast<std::size_t>(size())}};
+  std::size_t total = 0;
+  for (const auto& [buffer, count] : doubles) total += count;
+  doubles_.reset(new double[total]);
+  double* next = doubles_.get();
+  for (const auto& [buffer, count] : doubles) buffer->carve(next, count);
+  ints_.reset(new int[N * block + 1]);
+  int* next_int = ints_.get();
+  stage_pivots_.carve(next_int, N * block);
+  longs_.reset(new long[(N + 1) * n]);
+  long* next_long = longs_.get();
+  band_pivots_.carve(next_long, (N + 1) * n);
 }
 
 bool Collocation::same_as_last(std::span<const double> u) const {

@@ -27,6 +27,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// A solution's interpolant as a guess, for as long as the solution lives (guess_from copies it).
+std::function<void(double, std::span<double>)> interpolant(const Solution& solution) {
+  return [&solution](double x, std::span<double> y) { solution.evaluate(x, y); };
+}
+
 NewtonOptions newton_options(const SolverOptions& options) {
   NewtonOptions newton = options.newton;
   newton.tolerance = std::max(options.newton_tolerance_factor * options.tolerance, 1e-13);
@@ -259,8 +264,7 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
     bool parent_failed = false;
     if (options.estimate_error && residual <= tol && is_halving(mesh)) {
       const std::vector<double> parent = every_other_node(mesh);
-      const Guess from_current = guess_from(solution);
-      MeshSolve coarse = solve_mesh(problem, scheme, parent, from_current.values, newton,
+      MeshSolve coarse = solve_mesh(problem, scheme, parent, interpolant(solution), newton,
                                     newton_settings, statistics);
       if (coarse.converged) {
         const Differences difference = differences(coarse.solution, solution);
@@ -290,8 +294,7 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
     } else if (!options.estimate_error) {
       return accept(Solution(solution), NAN, residual, adaptation, {});
     } else {  // 3. error control on the halved mesh
-      const Guess from_coarse = guess_from(solution);
-      MeshSolve fine = solve_mesh(problem, scheme, halved(mesh), from_coarse.values, newton,
+      MeshSolve fine = solve_mesh(problem, scheme, halved(mesh), interpolant(solution), newton,
                                   newton_settings, statistics);
       if (!fine.converged) {
         throw SolverError(fmt::format(
@@ -357,9 +360,9 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
           tol, residual, error, mesh.size() - 1, adaptation, next_mesh.size() - 1,
           options.mesh.max_intervals));
     }
-    const Guess from_current = guess_from(current.solution);
-    MeshSolve next = solve_mesh(problem, scheme, next_mesh, from_current.values, newton,
-                                newton_settings, statistics);
+    const auto from_current = interpolant(current.solution);  // current is replaced only below
+    MeshSolve next =
+        solve_mesh(problem, scheme, next_mesh, from_current, newton, newton_settings, statistics);
     if (!next.converged) {
       // The interpolant of a poorly resolved solution can be too far from the new discrete
       // solution: step there more gently, bisecting only the intervals that failed.
@@ -370,8 +373,8 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
         if (failing[i] > tol) gentle.push_back(0.5 * (mesh[i] + mesh[i + 1]));
         gentle.push_back(mesh[i + 1]);
       }
-      MeshSolve retry = solve_mesh(problem, scheme, gentle, from_current.values, newton,
-                                   newton_settings, statistics);
+      MeshSolve retry =
+          solve_mesh(problem, scheme, gentle, from_current, newton, newton_settings, statistics);
       if (!retry.converged) {
         // A converged but poorly resolved solution can be worse than the user's guess.
         retry = solve_mesh(problem, scheme, next_mesh, guess.values, newton, newton_settings,

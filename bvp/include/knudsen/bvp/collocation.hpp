@@ -31,28 +31,31 @@
 namespace knudsen::bvp {
 
 namespace detail {
-// An array that is not value-initialised: the collocation arrays are written before they are
-// read, and zero-filling them on every new mesh cost 5% of a solve.
+// A view of part of an arena that is not value-initialised: the collocation arrays are written
+// before they are read, and zero-filling them (and allocating each on its own) on every new mesh
+// cost 5–10% of a solve.
 template <class T>
 class Buffer {
  public:
-  void resize(std::size_t size) {
-    data_.reset(new T[size]);
+  // Takes `size` elements from the arena at `next` and advances it.
+  void carve(T*& next, std::size_t size) {
+    data_ = next;
     size_ = size;
+    next += size;
   }
-  T* data() { return data_.get(); }
-  const T* data() const { return data_.get(); }
+  T* data() { return data_; }
+  const T* data() const { return data_; }
   std::size_t size() const { return size_; }
-  T* begin() { return data(); }
-  T* end() { return data() + size_; }
-  const T* begin() const { return data(); }
-  const T* end() const { return data() + size_; }
+  T* begin() { return data_; }
+  T* end() { return data_ + size_; }
+  const T* begin() const { return data_; }
+  const T* end() const { return data_ + size_; }
   T& operator[](std::size_t i) { return data_[i]; }
   const T& operator[](std::size_t i) const { return data_[i]; }
-  operator std::span<T>() { return {data(), size_}; }  // NOLINT: used where a span is wanted
+  operator std::span<T>() { return {data_, size_}; }  // NOLINT: used where a span is wanted
 
  private:
-  std::unique_ptr<T[]> data_;
+  T* data_ = nullptr;
   std::size_t size_ = 0;
 };
 }  // namespace detail
@@ -107,6 +110,9 @@ class Collocation final : public NonlinearSystem {
   detail::Buffer<double> band_;
   detail::Buffer<long> band_pivots_;
   detail::Buffer<double> boundary_jacobian_, work_, interval_work_;
+  std::unique_ptr<double[]> doubles_;  // the arenas the buffers above are carved from
+  std::unique_ptr<int[]> ints_;
+  std::unique_ptr<long[]> longs_;
 };
 
 // Per-interval RMS of the scaled collocation residual |u' − f(x, u)| / (1 + |f|), sampled at the
