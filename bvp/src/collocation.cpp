@@ -293,11 +293,24 @@ double interval_residual(const Problem& problem, const Solution& solution, int i
   }
   const std::span<double> y(work, n), dy(work + n, n), f(work + 2 * n, n), sum(work + 3 * n, n);
   const double h = mesh[i + 1] - mesh[i];
+  const int s = scheme.stages();
+  const double* node = solution.node(i).data();
+  const double* slopes = solution.slopes(i);
   std::fill(sum.begin(), sum.end(), 0.0);
   for (std::size_t q = 0; q < t.size(); ++q) {
     const double x = mesh[i] + t[q] * h;
-    solution.evaluate(x, y);
-    solution.derivative(x, dy);
+    // u and u' from the collocation polynomial, with the bases at the sample points precomputed
+    const double* W = scheme.sample_integrated_basis(static_cast<int>(q));
+    const double* L = scheme.sample_basis(static_cast<int>(q));
+    for (int c = 0; c < n; ++c) {
+      double value = 0.0, slope = 0.0;
+      for (int j = 0; j < s; ++j) {
+        value += W[j] * slopes[j * n + c];
+        slope += L[j] * slopes[j * n + c];
+      }
+      y[c] = node[c] + h * value;
+      dy[c] = slope;
+    }
     problem.rhs(x, y, f);
     for (int c = 0; c < n; ++c) {
       const double r = (dy[c] - f[c]) / (1.0 + std::abs(f[c]));

@@ -137,6 +137,24 @@ Scheme::Scheme(int stages) : stages_(stages) {
     }
   }
   gauss_points(s + 1, sample_t_, sample_w_);
+  integrated_lagrange_.resize(s * s);
+  for (int j = 0; j < s; ++j) {
+    for (int m = 0; m < s; ++m) {
+      integrated_lagrange_[j * s + m] = static_cast<double>(lagrange[j * s + m] / (m + 1));
+    }
+  }
+  // the bases at the sample points, computed once (in long double, as the tableau)
+  sample_integrated_.resize((s + 1) * s);
+  sample_basis_.resize((s + 1) * s);
+  for (int q = 0; q <= s; ++q) {
+    const Real tq = static_cast<Real>(sample_t_[q]);
+    for (int j = 0; j < s; ++j) {
+      sample_integrated_[q * s + j] = static_cast<double>(integral(j, tq));
+      Real value = 0;
+      for (int m = s - 1; m >= 0; --m) value = value * tq + lagrange[j * s + m];
+      sample_basis_[q * s + j] = static_cast<double>(value);
+    }
+  }
 }
 
 const Scheme& Scheme::of_order(int order) {
@@ -158,10 +176,11 @@ const Scheme& Scheme::of_order(int order) {
 
 void Scheme::integrated_basis(double t, std::span<double> w) const {
   const int s = stages_;
-  for (int j = 0; j < s; ++j) {
-    double sum = 0.0, power = t;
-    for (int m = 0; m < s; ++m, power *= t) sum += lagrange_[j * s + m] * power / (m + 1);
-    w[j] = sum;
+  for (int j = 0; j < s; ++j) {  // t · Σ_m (L_jm / (m + 1)) t^m by Horner
+    const double* C = integrated_lagrange_.data() + j * s;
+    double sum = C[s - 1];
+    for (int m = s - 2; m >= 0; --m) sum = sum * t + C[m];
+    w[j] = sum * t;
   }
 }
 

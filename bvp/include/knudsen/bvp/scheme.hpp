@@ -48,6 +48,11 @@ class Scheme {
   // exact for the square of the leading residual term, and never a collocation point.
   const std::vector<double>& sample_points() const { return sample_t_; }
   const std::vector<double>& sample_weights() const { return sample_w_; }
+  // integrated_basis and basis at sample point q: s values each, from index q·s.
+  const double* sample_integrated_basis(int q) const {
+    return sample_integrated_.data() + q * stages_;
+  }
+  const double* sample_basis(int q) const { return sample_basis_.data() + q * stages_; }
 
  private:
   explicit Scheme(int stages);
@@ -55,7 +60,8 @@ class Scheme {
   bool explicit_stages_ = false;
   std::vector<double> c_, b_, a_, a_tilde_;
   std::vector<double> lagrange_;  // monomial coefficients: ℓ_j(t) = Σ_m lagrange_[j*s + m] t^m
-  std::vector<double> sample_t_, sample_w_;
+  std::vector<double> integrated_lagrange_;  // lagrange_[j*s + m] / (m + 1)
+  std::vector<double> sample_t_, sample_w_, sample_integrated_, sample_basis_;
 };
 
 }  // namespace knudsen::bvp

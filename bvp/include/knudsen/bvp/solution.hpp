@@ -48,6 +48,10 @@ class Solution {
   const std::vector<double>& mesh() const { return mesh_; }
   std::span<const double> node(int i) const { return {nodes_.data() + i * n_, std::size_t(n_)}; }
   const std::vector<double>& nodes() const { return nodes_; }  // (N + 1) × n, node-major
+  // The slopes f_ij of interval i: s × n values, stage-major.
+  const double* slopes(int i) const {
+    return slopes_.data() + std::size_t(i) * scheme_->stages() * n_;
+  }
 
   // u(x) and u'(x) from the collocation polynomial; x outside [a, b] is clamped.
   void evaluate(double x, std::span<double> y) const;
