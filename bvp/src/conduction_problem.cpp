@@ -99,7 +99,9 @@ void ConductionProblem::evaluate(std::span<const double> y, std::span<double> f,
     for (double& v : f) v = NAN;  // outside the closure's domain in double precision
     return;
   }
-  const theory::Coefficients c = closure_->evaluate(nu, T);
+  // f needs the values and P's first derivatives; its Jacobian the derivatives of all
+  const theory::Coefficients c =
+      with_jacobian ? closure_->evaluate(nu, T) : closure_->values(nu, T);
   const auto& K = c.conductivity;
   const auto& M = c.dn_coefficient;
   const auto& P = c.pressure;

@@ -78,7 +78,7 @@ Checks check(const ConductionProblem& problem, const bvp::Solution& solution) {
       const State s = state_at(problem, solution, x);
       visit(x, s);
       mass += gauss_w[k] * h * s.nu;
-      dissipation += gauss_w[k] * h * problem.closure().evaluate(s.nu, s.T).dissipation.value;
+      dissipation += gauss_w[k] * h * problem.closure().values(s.nu, s.T).dissipation.value;
     }
   }
   const State left = state_at(problem, solution, 0.0), right = state_at(problem, solution, 1.0);

@@ -200,6 +200,30 @@ TEST_CASE("every partial derivative agrees with a central difference") {
   CHECK(compared == 2 * 3 * 6 * 10 * 5 * 6 * 2);
 }
 
+TEST_CASE("values() is evaluate() without the derivatives a right-hand side does not need") {
+  // Same arithmetic for what it returns, so a collocation residual and its Jacobian agree exactly.
+  for (const auto& theory : closure_names()) {
+    for (const char* g0 : {"carnahan-starling", "lun-savage", "torquato"}) {
+      const auto model = closure(theory, 0.8, 35, g0);
+      for (double nu : {1e-4, 0.05, 0.3, 0.55}) {
+        for (double T : {0.01, 1.0, 100.0}) {
+          CAPTURE(theory);
+          CAPTURE(g0);
+          CAPTURE(nu);
+          CAPTURE(T);
+          const Coefficients full = model->evaluate(nu, T), values = model->values(nu, T);
+          CHECK(values.conductivity.value == full.conductivity.value);
+          CHECK(values.dn_coefficient.value == full.dn_coefficient.value);
+          CHECK(values.dissipation.value == full.dissipation.value);
+          CHECK(values.pressure.value == full.pressure.value);
+          CHECK(values.pressure.d_nu == full.pressure.d_nu);
+          CHECK(values.pressure.d_T == full.pressure.d_T);
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("the coefficients are smooth as e -> 1: no 0/0, no jump") {
   for (const auto& theory : closure_names()) {
     const auto elastic = closure(theory, 1.0);

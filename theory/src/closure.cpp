@@ -44,9 +44,7 @@ double Closure::heat_flux(double nu, double T, double dnu_dx, double dT_dx) cons
   return -c.conductivity.value * dT_dx - c.dn_coefficient.value * dn_dx;
 }
 
-Coefficients Closure::evaluate(double nu, double T) const {
-  const Reduced r = reduced_to_first_order(nu);
-  const double d = diameter_;
+Coefficients Closure::scaled(const Reduced& r, double d, double T) {
   const double sqrt_T = std::sqrt(T);
   const double k_scale = sqrt_T / (d * d);              // K = √T/d² k(ν)
   const double m_scale = d * T * sqrt_T;                // M = d T^{3/2} μ(ν)
@@ -54,18 +52,26 @@ Coefficients Closure::evaluate(double nu, double T) const {
   const double g_scale = T * sqrt_T / (d * d * d * d);  // γ = T^{3/2}/d⁴ Γ(ν)
 
   // A coefficient c(ν) T^a: ∂/∂T = a c / T.
-  const auto scaled = [T](const Jet& f, double scale, double power) {
+  const auto partials = [T](const Jet& f, double scale, double power) {
     const double value = scale * f.value;
     return Partials{value, scale * f.d1, power * value / T};
   };
   Coefficients c;
-  c.conductivity = scaled(r.conductivity, k_scale, 0.5);
-  c.dn_coefficient = scaled(r.dn_coefficient, m_scale, 1.5);
-  c.dissipation = scaled(r.dissipation, g_scale, 1.5);
+  c.conductivity = partials(r.conductivity, k_scale, 0.5);
+  c.dn_coefficient = partials(r.dn_coefficient, m_scale, 1.5);
+  c.dissipation = partials(r.dissipation, g_scale, 1.5);
   c.pressure = {p_scale * r.pressure.value,     p_scale * r.pressure.d1,
                 p_scale * r.pressure.value / T, p_scale * r.pressure.d2,
                 p_scale * r.pressure.d1 / T,    0.0};
   return c;
+}
+
+Coefficients Closure::evaluate(double nu, double T) const {
+  return scaled(reduced_to_first_order(nu), diameter_, T);
+}
+
+Coefficients Closure::values(double nu, double T) const {
+  return scaled(reduced_values(nu), diameter_, T);
 }
 
 }  // namespace knudsen::theory

@@ -5,6 +5,7 @@
 // K = κ0 [(1 + 12νg0/5)²/g0 + 512ν²g0/(25π)], κ0 = (75/64)√(T/π)/d², the Enskog value (= Jenkins).
 
 #include <array>
+#include <cmath>
 #include <numbers>
 
 #include "knudsen/theory/closure.hpp"
@@ -38,7 +39,17 @@ class GarzoDufty final : public Closure {
             t[2].widened()};
   }
 
+  Reduced reduced_values(double v) const override {
+    const auto g = radial_distribution().derivatives(v);
+    const auto t = transport(v, g[0], g[1]);
+    const Jet1 nu = Jet1::variable(v), g0{g[0], g[1]};
+    const Jet1 p = (6.0 / pi) * nu * garzo_dufty::p_star(restitution(), nu, g0);
+    return {values_only(t[0]), values_only(t[1]), p.widened(), values_only(t[2])};
+  }
+
  private:
+  static Jet values_only(double v) { return {v, NAN, NAN}; }
+
   // eq 21: P = 6ν/(π d³) m T [1 + 2ν(1 + e) g0] = n T p*
   Jet pressure(const Jet& nu, const Jet& g0) const {
     return (6.0 / pi) * nu * garzo_dufty::p_star(restitution(), nu, g0);

@@ -2,6 +2,7 @@
 // An expansion about the elastic state; its heat flux has no dn/dx term.
 
 #include <array>
+#include <cmath>
 #include <numbers>
 
 #include "knudsen/theory/closure.hpp"
@@ -32,7 +33,17 @@ class Jenkins final : public Closure {
     return {t[0].widened(), Jet(0.0), pressure(nu, radial_distribution().g0(nu)), t[1].widened()};
   }
 
+  Reduced reduced_values(double v) const override {
+    const auto g = radial_distribution().derivatives(v);
+    const auto t = transport(v, g[0]);
+    const Jet1 nu = Jet1::variable(v), g0{g[0], g[1]};
+    const Jet1 p = (6.0 / pi) * nu * (1.0 + 4.0 * nu * g0);
+    return {values_only(t[0]), Jet(0.0), p.widened(), values_only(t[1])};
+  }
+
  private:
+  static Jet values_only(double v) { return {v, NAN, NAN}; }
+
   // eq 19: P = 6ν/(π d³) m T [1 + 4ν g0]
   static Jet pressure(const Jet& nu, const Jet& g0) {
     return (6.0 / pi) * nu * (1.0 + 4.0 * nu * g0);

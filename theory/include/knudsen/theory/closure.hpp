@@ -67,6 +67,9 @@ class Closure {
   // time scale is d/√T and K ∝ √T, M ∝ T^{3/2}, P ∝ T, γ ∝ T^{3/2} at fixed ν. A closure with
   // another temperature dependence (e.g. a velocity-dependent restitution) overrides this.
   virtual Coefficients evaluate(double nu, double T) const;
+  // The values of K, M, P and γ and P's first partial derivatives (what a right-hand side needs:
+  // dν/dx = −(P_T/P_ν) dT/dx), at less cost; the other derivatives are NaN.
+  virtual Coefficients values(double nu, double T) const;
 
   // q_x = −K dT/dx − M dn/dx with n = 6ν/(π d³) (eqs 7, 8).
   double heat_flux(double nu, double T, double dnu_dx, double dT_dx) const;
@@ -93,8 +96,14 @@ class Closure {
   // only the pressure's second derivatives enter a Jacobian. The default is reduced(); a closure
   // overrides it where first-order jets are cheaper.
   virtual Reduced reduced_to_first_order(double nu) const { return reduced(Jet::variable(nu)); }
+  // What values() uses: K, M and γ need only their values, P its first ν-derivative (the rest may
+  // be NaN). The default is reduced_to_first_order().
+  virtual Reduced reduced_values(double nu) const { return reduced_to_first_order(nu); }
 
  private:
+  // The hard-sphere temperature scaling applied to reduced coefficients.
+  static Coefficients scaled(const Reduced& r, double d, double T);
+
   double restitution_;
   double diameter_;
   std::shared_ptr<const RadialDistribution> g0_;

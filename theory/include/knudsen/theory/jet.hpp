@@ -40,8 +40,12 @@ constexpr Jet reciprocal(const Jet& b) {
   // (1/b)' = -b'/b², (1/b)'' = 2b'²/b³ - b''/b²
   return {r, -b.d1 * r * r, (2.0 * b.d1 * b.d1 * r - b.d2) * r * r};
 }
+// Quotients divide the values (rather than multiply by a reciprocal) so that a formula gives the
+// same value on doubles, first-order and second-order jets, to the last bit.
 constexpr Jet operator/(const Jet& a, const Jet& b) {
-  return a * reciprocal(b);
+  const double q = a.value / b.value;
+  const double q1 = (a.d1 - q * b.d1) / b.value;
+  return {q, q1, (a.d2 - 2.0 * q1 * b.d1 - q * b.d2) / b.value};
 }
 constexpr Jet operator*(double s, const Jet& a) {
   return {s * a.value, s * a.d1, s * a.d2};
@@ -50,7 +54,7 @@ constexpr Jet operator*(const Jet& a, double s) {
   return s * a;
 }
 constexpr Jet operator/(const Jet& a, double s) {
-  return (1.0 / s) * a;
+  return {a.value / s, a.d1 / s, a.d2 / s};
 }
 constexpr Jet operator+(const Jet& a, double s) {
   return {a.value + s, a.d1, a.d2};
@@ -65,7 +69,9 @@ constexpr Jet operator-(double s, const Jet& a) {
   return {s - a.value, -a.d1, -a.d2};
 }
 constexpr Jet operator/(double s, const Jet& a) {
-  return s * reciprocal(a);
+  const double q = s / a.value;
+  const double q1 = -q * a.d1 / a.value;
+  return {q, q1, (-2.0 * q1 * a.d1 - q * a.d2) / a.value};
 }
 
 // f(a) for a scalar function whose value and first two derivatives at a.value are f0, f1, f2.
@@ -110,7 +116,8 @@ constexpr Jet1 reciprocal(const Jet1& b) {
   return {r, -b.d1 * r * r};
 }
 constexpr Jet1 operator/(const Jet1& a, const Jet1& b) {
-  return a * reciprocal(b);
+  const double q = a.value / b.value;
+  return {q, (a.d1 - q * b.d1) / b.value};
 }
 constexpr Jet1 operator*(double s, const Jet1& a) {
   return {s * a.value, s * a.d1};
@@ -119,7 +126,7 @@ constexpr Jet1 operator*(const Jet1& a, double s) {
   return s * a;
 }
 constexpr Jet1 operator/(const Jet1& a, double s) {
-  return (1.0 / s) * a;
+  return {a.value / s, a.d1 / s};
 }
 constexpr Jet1 operator+(const Jet1& a, double s) {
   return {a.value + s, a.d1};
@@ -134,7 +141,8 @@ constexpr Jet1 operator-(double s, const Jet1& a) {
   return {s - a.value, -a.d1};
 }
 constexpr Jet1 operator/(double s, const Jet1& a) {
-  return s * reciprocal(a);
+  const double q = s / a.value;
+  return {q, -q * a.d1 / a.value};
 }
 
 }  // namespace knudsen::theory
