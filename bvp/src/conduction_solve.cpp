@@ -178,7 +178,7 @@ bvp::Guess elastic_guess(const ConductionProblem& problem) {
   });
 }
 
-// The discrete problem on two intervals from the elastic profile, Newton to 10⁻⁵: its iterations
+// The discrete problem on two intervals from the elastic profile, Newton to 10⁻³: its iterations
 // cost a fifth of those on the guess's ten intervals and it brings the dissipation's dip into the
 // first guess (Fig. 8a: 6 iterations on 10 intervals become 6 on 2 and 2 on 10). Empty if Newton
 // fails there.
@@ -188,7 +188,7 @@ std::optional<bvp::Solution> two_interval_solution(const ConductionProblem& prob
   bvp::Guess coarse = elastic;
   coarse.mesh = bvp::uniform_mesh(0.0, 1.0, 2);
   bvp::SolverOptions loose = options;
-  loose.tolerance = 1e-2;  // Newton's tolerance is 10⁻³ of it
+  loose.tolerance = 1.0;  // Newton's tolerance is 10⁻³ of it
   try {
     return bvp::solve_on_mesh(problem, coarse, loose);
   } catch (const SolverError&) {

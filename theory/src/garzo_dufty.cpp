@@ -43,15 +43,15 @@ class GarzoDufty final : public Closure {
     const auto g = radial_distribution().derivatives(v);
     const auto t = transport(v, g[0], g[1]);
     const Jet1 nu = Jet1::variable(v), g0{g[0], g[1]};
-    const Jet1 p = (6.0 / pi) * nu * garzo_dufty::p_star(restitution(), nu, g0);
-    return {values_only(t[0]), values_only(t[1]), p.widened(), values_only(t[2])};
+    return {values_only(t[0]), values_only(t[1]), pressure(nu, g0).widened(), values_only(t[2])};
   }
 
  private:
   static Jet values_only(double v) { return {v, NAN, NAN}; }
 
-  // eq 21: P = 6ν/(π d³) m T [1 + 2ν(1 + e) g0] = n T p*
-  Jet pressure(const Jet& nu, const Jet& g0) const {
+  // eq 21: P = 6ν/(π d³) m T [1 + 2ν(1 + e) g0] = n T p*, on jets of either order
+  template <class S>
+  S pressure(const S& nu, const S& g0) const {
     return (6.0 / pi) * nu * garzo_dufty::p_star(restitution(), nu, g0);
   }
 

@@ -37,15 +37,15 @@ class Jenkins final : public Closure {
     const auto g = radial_distribution().derivatives(v);
     const auto t = transport(v, g[0]);
     const Jet1 nu = Jet1::variable(v), g0{g[0], g[1]};
-    const Jet1 p = (6.0 / pi) * nu * (1.0 + 4.0 * nu * g0);
-    return {values_only(t[0]), Jet(0.0), p.widened(), values_only(t[1])};
+    return {values_only(t[0]), Jet(0.0), pressure(nu, g0).widened(), values_only(t[1])};
   }
 
  private:
   static Jet values_only(double v) { return {v, NAN, NAN}; }
 
-  // eq 19: P = 6ν/(π d³) m T [1 + 4ν g0]
-  static Jet pressure(const Jet& nu, const Jet& g0) {
+  // eq 19: P = 6ν/(π d³) m T [1 + 4ν g0], on jets of either order
+  template <class S>
+  static S pressure(const S& nu, const S& g0) {
     return (6.0 / pi) * nu * (1.0 + 4.0 * nu * g0);
   }
 
