@@ -6,8 +6,6 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config     # compiler and build system
   libsundials-dev                      # KINSOL (Newton) and CVODES for the BVP solver
-  libeigen3-dev                        # small dense linear algebra
-  libgsl-dev                           # special functions, statistics
   libhdf5-dev                          # md run files (serial HDF5)
   doctest-dev                          # unit tests
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev   # CLI, scenes, JSON, formatting
