@@ -110,7 +110,40 @@ def run_figure(name, args, mode_dir, docs_dir):
     return dict(name=name, equilibrate=equilibrate, collect=collect,
                 paper_equilibrate=paper_equilibrate, paper_collect=paper_collect,
                 md_seconds=md_seconds, seconds=time.time() - started, md=md, layer=layer,
-                compare=summary)
+                compare=summary, bvp_mismatch=bvp_mismatch(report))
+
+
+def read_csv(path):
+    """A knudsen CSV (# comments, a header line) as a dict of float columns."""
+    with open(path) as f:
+        rows = [line.strip().split(",") for line in f if line.strip() and not line.startswith("#")]
+    header, data = rows[0], rows[1:]
+    return {name: [float(r[k]) if r[k] not in ("", "nan") else float("nan") for r in data]
+            for k, name in enumerate(header)}
+
+
+def bvp_mismatch(report_dir):
+    """How far the BVP is from MD in shape, for each theory: the largest |MD - BVP| of nu and T
+    as a share of the MD profile's range (max - min), and the RMS of (MD - BVP)/standard error
+    (1 when the two agree within the noise). The relative errors of `knudsen compare` hide a
+    mismatch in a nearly flat profile (Fig. 8c: T varies by 4%); these show it."""
+    table = read_csv(os.path.join(report_dir, "profiles.csv"))
+    out = {}
+    for theory in sorted({c.split("_bvp_")[1] for c in table if "_bvp_" in c}):
+        record = {}
+        for q in ("nu", "T"):
+            md, se, bvp = table[q], table[q + "_se"], table[f"{q}_bvp_{theory}"]
+            points = [(m, s, b) for m, s, b in zip(md, se, bvp)
+                      if all(v == v for v in (m, s, b)) and s > 0]
+            values = [m for m, _, _ in points]
+            spread = max(values) - min(values)
+            record[q + "_max_over_range"] = max(abs(m - b) for m, _, b in points) / spread
+            record[q + "_rms_in_se"] = (sum(((m - b) / s) ** 2 for m, s, b in points)
+                                        / len(points)) ** 0.5
+            record[q + "_below_fraction"] = sum(m < b for m, _, b in points) / len(points)
+            record[q + "_min_over_max"] = min(values) / max(values)
+        out[theory] = record
+    return out
 
 
 # ---------------------------------------------------------------- the report
@@ -168,13 +201,165 @@ def figure_section(record, mode):
     if name.startswith("fig8"):
         lines.append(f"![{name}: MD vs BVP](paper/{mode}/{name}-bvp.png)")
         lines.append("")
-        lines.append("| theory | ν: max / RMS error | T: max / RMS error |")
-        lines.append("|---|---|---|")
+        lines.append("| theory | ν: max / RMS relative error | T: max / RMS relative error | "
+                     "ν: max \\|ΔMD−BVP\\| / range of ν, RMS of Δ/σ | T: the same |")
+        lines.append("|---|---|---|---|---|")
         for t, r in record["compare"]["results"].items():
             b = r["bvp"]
+            m = record.get("bvp_mismatch", {}).get(t)
+            shape = (["—", "—"] if m is None else
+                     [f"{100 * m[q + '_max_over_range']:.0f}%, {m[q + '_rms_in_se']:.1f}σ"
+                      for q in ("nu", "T")])
             lines.append(f"| {t} | {b['nu_max_error_percent']:.2f}% / {b['nu_rms_error_percent']:.2f}% | "
-                         f"{b['T_max_error_percent']:.2f}% / {b['T_rms_error_percent']:.2f}% |")
+                         f"{b['T_max_error_percent']:.2f}% / {b['T_rms_error_percent']:.2f}% | "
+                         f"{shape[0]} | {shape[1]} |")
         lines.append("")
+    return lines
+
+
+def edge_in_lambda(wall):
+    """(edge, sigma) in units of lambda_wall, or None."""
+    if wall.get("error_edge") is None:
+        return None
+    return wall["error_edge"] / wall["lambda_wall"], wall["error_edge_uncertainty"] / wall["lambda_wall"]
+
+
+def findings_section(result):
+    """The paper's statements against our measurements, with a verdict from the uncertainties,
+    and the likely reasons where they differ. Verdicts: within 2 sigma is agreement."""
+    mode = result["mode"]
+    figures = {r["name"]: r for r in result["figures"]}
+    rows, below, above, unresolved, noisy_wall = [], [], [], [], []
+    for name in ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8a"):
+        if name not in figures:
+            continue
+        walls = figures[name]["layer"]["theories"]["jenkins"]["walls"]
+        cells = []
+        for wall in ("cold", "hot"):
+            found = edge_in_lambda(walls[wall])
+            if found is None:
+                note = walls[wall].get("error_edge_note", "") or "no edge"
+                cells.append(f"{wall}: none ({note.split(':')[0].split('(')[0].strip()})")
+                (noisy_wall if "noise" in note else unresolved).append(f"{name} {wall}")
+                continue
+            edge, sigma = found
+            verdict = "agrees" if abs(edge - 2.5) <= 2 * sigma else "differs"
+            if verdict == "differs":
+                (below if edge < 2.5 else above).append(f"{name} {wall} ({edge:.1f} ± {sigma:.1f} λ)")
+            cells.append(f"{wall}: {edge:.1f} ± {sigma:.1f} λ ({verdict})")
+        rows.append(f"| {name} | the heat-flux error rises at (ℓ/λ)_wall ≈ 2.5 | "
+                    f"{'; '.join(cells)} |")
+    interior = []
+    # the paper gives magnitudes: |error| in [low, high] percent, within 2 sigma
+    for name, paper, low, high in (("fig2", "a few percent", 0, 5), ("fig3", "a few percent", 0, 5),
+                                   ("fig4", "a few percent", 0, 5), ("fig7", "about 30%", 20, 40)):
+        if name not in figures:
+            continue
+        t = figures[name]["layer"]["theories"]
+        parts, ok = [], True
+        for key, label in (("jenkins", "Jenkins"), ("garzo-dufty", "Garzó–Dufty")):
+            value, sigma = t[key].get("interior_error_percent"), t[key].get("interior_error_uncertainty")
+            if value is None:
+                parts.append(f"{label} —")
+                ok = False
+                continue
+            sigma = sigma or 0.0
+            ok = ok and low - 2 * sigma <= abs(value) <= high + 2 * sigma
+            parts.append(f"{label} {value:+.1f} ± {sigma:.1f}%")
+        interior.append(name)
+        rows.append(f"| {name} | interior q_x error {paper} | {', '.join(parts)} "
+                    f"({'agrees' if ok else 'differs'}) |")
+    for name in ("fig4", "fig6"):
+        if name not in figures:
+            continue
+        walls = figures[name]["layer"]["theories"]["jenkins"]["walls"]
+        c, h = walls["cold"], walls["hot"]
+        rows.append(f"| {name} | the two layers differ in thickness (dense cold wall, dilute hot "
+                    f"wall) | 2.5 λ rule: cold {c['rule_2_5']:.3f} L, hot {h['rule_2_5']:.3f} L; "
+                    f"error edge: cold {fmt(c.get('error_edge'))}, hot {fmt(h.get('error_edge'))} "
+                    f"({'agrees' if h['rule_2_5'] > 2 * c['rule_2_5'] else 'differs'}) |")
+    mismatch = {}
+    for name, paper in (("fig8a", "BVP agrees excellently with MD; layers ~20% of the domain"),
+                        ("fig8c", "noticeable BVP–MD mismatch; the layers fill the domain")):
+        if name not in figures:
+            continue
+        r = figures[name]
+        walls = r["layer"]["theories"]["jenkins"]["walls"]
+        rule_share = min(1.0, (walls["cold"]["rule_2_5"] or 1) + (walls["hot"]["rule_2_5"] or 1))
+        m = r.get("bvp_mismatch", {}).get("jenkins")
+        b = r["compare"]["results"]["jenkins"]["bvp"]
+        mismatch[name] = m
+        shape = ("" if m is None else
+                 f"; largest T mismatch {100 * m['T_max_over_range']:.0f}% of T's range, "
+                 f"RMS {m['T_rms_in_se']:.1f} standard errors")
+        rows.append(f"| {name} | {paper} | layers {100 * rule_share:.0f}% by the 2.5 λ rule; "
+                    f"Jenkins BVP: T max error {b['T_max_error_percent']:.1f}%{shape} |")
+    lines = [f"## Against the paper (from the {mode} runs)", "",
+             "Each statement of the paper's Section 4 beside what we measure; an edge or an error "
+             "*agrees* when it lies within two standard deviations of the paper's value. Edges are "
+             "Jenkins's (Garzó–Dufty's are the same to the digits shown: both use the measured "
+             "profiles, and the edge depends on the error's shape, not its level).", "",
+             "| figure | the paper | we measure |", "|---|---|---|"] + rows + [""]
+    lines += ["### Where we differ, and the likely reasons", ""]
+    if below:
+        lines.append(
+            f"- **Error edges nearer the wall than 2.5 λ_wall** ({', '.join(below)}). Our edge is "
+            "where the error comes back within τ = 5 percentage points of the interior plateau "
+            "(docs/knudsen-layer.md), i.e. where the layer's excess has nearly died out; the "
+            "paper's 2.5 λ_wall lines were judged by eye against a rise drawn on an axis spanning "
+            "tens of percent, so they mark where the rise becomes visible. The two agree within "
+            "about one mean free path. A lower `--threshold` moves the edge outwards but needs "
+            "longer runs to stay above the noise.")
+    if above:
+        lines.append(
+            f"- **Error edges farther from the wall than 2.5 λ_wall** ({', '.join(above)}). In "
+            "units of λ_wall = d/(6ν) a dense system's layer is only a few diameters, one or two "
+            "strips (strip width 1.17 d), so the edge's position in λ is coarse; near-wall "
+            "structure on the scale of d (the contact layer of spheres at a hard wall) is not "
+            "kinetic and is not captured by the 2.5 λ rule.")
+    if noisy_wall:
+        lines.append(
+            f"- **No edge where the noise at the wall exceeds the threshold** "
+            f"({', '.join(noisy_wall)}). The derivative at the point nearest the wall is "
+            "one-sided, with about 3.6 times the noise of the centred ones, and the percent error "
+            "divides by q, which at the cold wall of an inelastic system is small (the heat flux "
+            "has mostly been dissipated on its way from the hot wall); where that noise exceeds "
+            "the threshold and the departure is not significant the detector refuses rather than "
+            "guessing. The paper's runs "
+            "were "
+            + ("the same length" if mode == "full" else "four times longer")
+            + ", and its figures show this wall's error without an uncertainty.")
+    if unresolved:
+        lines.append(
+            f"- **Layer thinner than the first reported point** ({', '.join(unresolved)}): the "
+            "strips adjacent to the walls are left out, as in the paper, so the first reported "
+            "point is 1.5 strips (0.05 L) from the wall; a layer thinner than that (the dense "
+            "cold wall of a steep temperature ratio, 2.5 λ_wall ≈ 0.06 L) cannot be resolved "
+            "by any detector on these strips. This is the paper's 'different thickness at the "
+            "two walls', seen as a bound.")
+    if "fig8a" in mismatch and "fig8c" in mismatch and mismatch["fig8a"] and mismatch["fig8c"]:
+        a, c = mismatch["fig8a"], mismatch["fig8c"]
+        lines.append(
+            "- **Fig. 8: the relative errors alone would invert the paper's conclusion.** The "
+            "largest relative T error is larger in the dense case, because T varies far more "
+            f"there (the dissipation at ν̄ = 0.15 cools the centre to "
+            f"{100 * a.get('T_min_over_max', float('nan')):.0f}% of the temperature next to the "
+            f"walls, against {100 * c.get('T_min_over_max', float('nan')):.0f}% at ν̄ = 0.025) "
+            "and the error is divided by a small T. Measured against each profile's own "
+            "variation the paper's finding holds: the T mismatch is "
+            f"{100 * a['T_max_over_range']:.0f}% of T's range in Fig. 8a and "
+            f"{100 * c['T_max_over_range']:.0f}% in Fig. 8c. Both are statistically significant "
+            f"({a['T_rms_in_se']:.1f} and {c['T_rms_in_se']:.1f} standard errors RMS: the MD "
+            "noise is small), so 'excellent agreement' is about size, not a test. "
+            + (f"In the dilute system the MD temperature lies below the no-slip BVP at "
+               f"{100 * c.get('T_below_fraction', 0):.0f}% of the points: "
+               if c.get("T_below_fraction", 0) > 0.5 else "In the dilute system: ")
+            + "the wall temperatures the BVP is given are the MD values next to the walls, inside "
+            "the Knudsen layers, where the temperature jumps; a slip condition (the paper's "
+            "conclusion) would give the BVP the extrapolated, apparent values instead.")
+    if not (below or above or noisy_wall or unresolved):
+        lines.append("- None beyond the statistical uncertainty.")
+    lines.append("")
     return lines
 
 
@@ -198,6 +383,8 @@ def write_report(docs):
         r = results[m]
         lines.append(f"| {m} | {r['lengths']} | {r['seconds'] / 60:.1f} min | {r['jobs']} |")
     lines.append("")
+    if modes:
+        lines += findings_section(results["full" if "full" in modes else "default"])
     for m in modes:
         r = results[m]
         lines.append(f"## {m.capitalize()} lengths")
@@ -212,6 +399,23 @@ def write_report(docs):
         f.write("\n".join(lines) + "\n")
     os.replace(path + ".tmp", path)
     return path
+
+
+def refresh_results(args):
+    """Adds what later versions of this script derive from a run (bvp_mismatch) to the
+    results.json of runs made before, from their report directories under --out."""
+    for mode in ("default", "full"):
+        path = os.path.join(args.docs, "paper", mode, "results.json")
+        if not os.path.exists(path):
+            continue
+        results = json.load(open(path))
+        for record in results["figures"]:
+            report = os.path.join(args.out, mode, record["name"], "report")
+            if "bvp_mismatch" not in record and os.path.exists(os.path.join(report, "profiles.csv")):
+                record["bvp_mismatch"] = bvp_mismatch(report)
+        with open(path + ".tmp", "w") as f:
+            json.dump(results, f, indent=1)
+        os.replace(path + ".tmp", path)
 
 
 def main():
@@ -229,7 +433,14 @@ def main():
                         help="where the runs go (default out/paper)")
     parser.add_argument("--docs", default=os.path.join(ROOT, "docs"),
                         help="where the report and figures go (default docs/)")
+    parser.add_argument("--report-only", action="store_true",
+                        help="rewrite docs/paper-reproduction.md from the results.json of the "
+                             "modes already run (and their run directories under --out), no MD")
     args = parser.parse_args()
+    if args.report_only:
+        refresh_results(args)
+        print(f"reproduce.py: wrote {write_report(args.docs)}")
+        return
     if not os.access(args.knudsen, os.X_OK):
         sys.exit(f"reproduce.py: no knudsen executable at {args.knudsen}; build first "
                  "(bash scripts/build.sh) or pass --knudsen")

@@ -37,4 +37,12 @@ for name, c in fig["compare"]["results"].items():
         assert math.isfinite(b[key]) and b[key] >= 0, (name, key, b[key])
 PY
 grep -q "### fig7: e = 0.9" "$work/docs/paper-reproduction.md" || fail "report lacks the fig7 section"
+grep -q "| fig7 | interior q_x error about 30% | Jenkins " "$work/docs/paper-reproduction.md" \
+  || fail "report lacks the paper-vs-measured row of fig7"
+# --report-only rewrites the report from results.json, without MD
+rm "$work/docs/paper-reproduction.md"
+"$py" "$source_dir/examples/paper/reproduce.py" --report-only --out "$work/runs" --docs "$work/docs" \
+  > "$work/log2.txt" 2>&1 || fail "--report-only failed: $(tail -5 "$work/log2.txt")"
+grep -q "## Against the paper (from the default runs)" "$work/docs/paper-reproduction.md" \
+  || fail "--report-only did not rewrite the report"
 finish "reproduce.py"
