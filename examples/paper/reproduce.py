@@ -249,6 +249,28 @@ def findings_section(result):
             cells.append(f"{wall}: {edge:.1f} ± {sigma:.1f} λ ({verdict})")
         rows.append(f"| {name} | the heat-flux error rises at (ℓ/λ)_wall ≈ 2.5 | "
                     f"{'; '.join(cells)} |")
+    dTdx_near = []
+    for name in ("fig2", "fig5"):
+        if name not in figures:
+            continue
+        walls = figures[name]["layer"]["theories"]["jenkins"]["walls"]
+        cells = []
+        for wall in ("cold", "hot"):
+            w = walls[wall]
+            if w.get("dTdx_edge") is None:
+                cells.append(f"{wall}: none")
+                continue
+            edge, sigma = w["dTdx_edge"] / w["lambda_wall"], w["dTdx_edge_uncertainty"] / w["lambda_wall"]
+            if name != "fig2":  # the paper gives no position for Fig. 5, only "subtle"
+                cells.append(f"{wall}: {edge:.1f} ± {sigma:.1f} λ = {w['dTdx_edge']:.2f} L")
+                continue
+            verdict = "agrees" if abs(edge - 2.5) <= 2 * sigma else "differs"
+            if verdict == "differs":
+                dTdx_near.append(f"{name} {wall} ({edge:.1f} ± {sigma:.1f} λ)")
+            cells.append(f"{wall}: {edge:.1f} ± {sigma:.1f} λ ({verdict})")
+        paper = ("the abrupt change of dT/dx coincides with (ℓ/λ)_wall = 2.5" if name == "fig2" else
+                 "the change of dT/dx (at x/L ≈ 0.2) is subtle in an inelastic system")
+        rows.append(f"| {name} | {paper} | dT/dx edge {'; '.join(cells)} |")
     interior = []
     # the paper gives magnitudes: |error| in [low, high] percent, within 2 sigma
     for name, paper, low, high in (("fig2", "a few percent", 0, 5), ("fig3", "a few percent", 0, 5),
@@ -306,17 +328,30 @@ def findings_section(result):
             f"- **Error edges nearer the wall than 2.5 λ_wall** ({', '.join(below)}). Our edge is "
             "where the error comes back within τ = 5 percentage points of the interior plateau "
             "(docs/knudsen-layer.md), i.e. where the layer's excess has nearly died out; the "
-            "paper's 2.5 λ_wall lines were judged by eye against a rise drawn on an axis spanning "
-            "tens of percent, so they mark where the rise becomes visible. The two agree within "
-            "about one mean free path. A lower `--threshold` moves the edge outwards but needs "
-            "longer runs to stay above the noise.")
+            "paper judged by eye that its 2.5 λ_wall lines coincide with the rise, drawn on an "
+            "axis spanning tens of percent, i.e. with where the rise becomes visible. The two agree within "
+            "about one mean free path. A lower threshold moves the edge outwards but needs "
+            "longer runs to stay above the noise (try `knudsen layer --input "
+            f"out/paper/{mode}/fig2/profiles.csv --theory jenkins --e 1 --L-over-d 35 "
+            "--threshold 3`; at 2 the edges become marginal).")
     if above:
         lines.append(
-            f"- **Error edges farther from the wall than 2.5 λ_wall** ({', '.join(above)}). In "
-            "units of λ_wall = d/(6ν) a dense system's layer is only a few diameters, one or two "
-            "strips (strip width 1.17 d), so the edge's position in λ is coarse; near-wall "
-            "structure on the scale of d (the contact layer of spheres at a hard wall) is not "
-            "kinetic and is not captured by the 2.5 λ rule.")
+            f"- **Error edges farther from the wall than 2.5 λ_wall** ({', '.join(above)}). At "
+            "ν̄ = 0.15, 2.5 λ_wall = 2.5 d/(6ν) is about 3 d, under three strips of 1.17 d, and "
+            "the first reported point is already 1.5 strips from the wall: the edge is placed "
+            "from two or three points, one of them a one-sided difference, so its position in λ "
+            "is coarse. Likely also: structure on the scale of d next to a hard wall (spheres "
+            "stacking against it) enters the error there, and that is not the kinetic layer the "
+            "2.5 λ rule describes.")
+    if dTdx_near:
+        lines.append(
+            f"- **The dT/dx edge sits nearer the wall than 2.5 λ_wall** ({', '.join(dTdx_near)}). "
+            "Our dT/dx detector marks where the slope departs from the interior line by 20% of "
+            "the interior's largest |dT/dx| (`--dTdx-threshold 0.2`), chosen so that it stays "
+            "above the noise of a second-order difference; the slope starts to bend earlier, by "
+            "less than that. Read by eye, as the paper did, panel (c) of our figures bends "
+            "farther out. The heat-flux error edge is the criterion the paper itself "
+            "recommends, and the one to trust (docs/knudsen-layer.md).")
     if noisy_wall:
         lines.append(
             f"- **No edge where the noise at the wall exceeds the threshold** "
