@@ -21,6 +21,7 @@ and writes the guide at the top from those fits. Figures (PNG) and the raw resul
 run; rerun the command to regenerate it.
 """
 import argparse
+import concurrent.futures
 import json
 import math
 import os
@@ -203,7 +204,8 @@ def profiles_section(args, out, work):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for theory in ("jenkins", "garzo-dufty"):
         rows = [w for w in widths if w["theory"] == theory]
-        axes[0].loglog([w["width"] for w in rows], [w["max_error"] for w in rows], "o-", label=theory)
+        axes[0].loglog([w["width"] for w in rows], [w["max_error"] for w in rows], "o-",
+                       label=f"{theory}, e = {rows[0]['e']:g}")
     w0 = widths[0]["width"]
     axes[0].loglog([w0, w0 / 9], [widths[0]["max_error"], widths[0]["max_error"] / 81], "k--",
                    linewidth=0.8, label="slope 2")
@@ -264,35 +266,69 @@ def md_run(knudsen, work, nu_bar, collect, equilibrate, quantities='"nu", "T", "
     return csv, json.load(open(summary))
 
 
+def md_row(knudsen, work, nu_bar, collect, equilibrate, seed=1):
+    """One run and what the report needs of it."""
+    csv, summary = md_run(knudsen, work, nu_bar, collect, equilibrate, seed=seed)
+    p = read_csv(csv)
+    interior = (p["x"] > 0.25) & (p["x"] < 0.75)
+    j = json.loads(run([knudsen, "layer", "--input", csv, "--theory", "jenkins", "--json"])[0])
+    collect_seconds = summary["wall_seconds"] * collect / (collect + equilibrate)
+    row = dict(collect=collect, seed=seed, seconds=collect_seconds, N=summary["N"],
+               rate=summary["collisions_per_second"],
+               T_se=float(np.median(p["T_se"][interior] / p["T"][interior])),
+               nu_se=float(np.median(p["nu_se"][interior] / p["nu"][interior])),
+               q_se=float(np.median(np.abs(p["q_se"][interior] / p["q"][interior]))),
+               interior_error=j.get("interior_error_percent"),
+               interior_error_se=j.get("interior_error_uncertainty"),
+               failure=j.get("error_edge_failure"),
+               profile={k: p[k][interior].tolist() for k in ("T", "T_se", "nu", "nu_se", "q", "q_se")})
+    for wall in ("cold", "hot"):
+        w = j["walls"][wall]
+        lam = w["lambda_wall"]
+        row[f"{wall}_edge"] = w["error_edge"]
+        row[f"{wall}_edge_se_lambda"] = (w["error_edge_uncertainty"] / lam
+                                         if w["error_edge"] is not None and lam else None)
+    return row
+
+
+def seed_scatter(rows):
+    """Whether the block-averaged standard errors are honest: the standard deviation of each
+    interior strip's value over independent seeds, over the mean reported standard error, median
+    over the strips (1 when honest; below 1, the reported errors are too large; above, too small)."""
+    out = {}
+    for q in ("T", "nu", "q"):
+        values = np.array([r["profile"][q] for r in rows])
+        errors = np.array([r["profile"][q + "_se"] for r in rows])
+        out[q] = float(np.median(values.std(axis=0, ddof=1) / errors.mean(axis=0)))
+    return out
+
+
 def md_section(args, out, work):
     knudsen = args.knudsen
-    lengths = [500, 1000, 2000] if args.quick else [1000, 2000, 4000, 8000, 16000]
-    equilibrate = 500 if args.quick else 2000
-    systems = []
-    for nu_bar in (0.05, 0.15):
-        rows = []
-        for collect in lengths:
-            csv, summary = md_run(knudsen, work, nu_bar, collect, equilibrate)
-            p = read_csv(csv)
-            interior = (p["x"] > 0.25) & (p["x"] < 0.75)
-            j = json.loads(run([knudsen, "layer", "--input", csv, "--theory", "jenkins", "--json"])[0])
-            collect_seconds = summary["wall_seconds"] * collect / (collect + equilibrate)
-            row = dict(collect=collect, seconds=collect_seconds, N=summary["N"],
-                       rate=summary["collisions_per_second"],
-                       T_se=float(np.median(p["T_se"][interior] / p["T"][interior])),
-                       nu_se=float(np.median(p["nu_se"][interior] / p["nu"][interior])),
-                       q_se=float(np.median(np.abs(p["q_se"][interior] / p["q"][interior]))),
-                       interior_error=j.get("interior_error_percent"),
-                       interior_error_se=j.get("interior_error_uncertainty"),
-                       failure=j.get("error_edge_failure"))
-            for wall in ("cold", "hot"):
-                w = j["walls"][wall]
-                lam = w["lambda_wall"]
-                row[f"{wall}_edge"] = w["error_edge"]
-                row[f"{wall}_edge_se_lambda"] = (w["error_edge_uncertainty"] / lam
-                                                 if w["error_edge"] is not None and lam else None)
-            rows.append(row)
-        systems.append(dict(nu_bar=nu_bar, rows=rows))
+    if args.quick:
+        ladders = {0.05: [500, 1000, 2000], 0.15: [500, 1000, 2000]}
+        replica_lengths, seeds, equilibrate = [1000], 3, 500
+    else:  # long enough that the layer edges and the interior error are resolved at 3+ lengths
+        ladders = {0.05: [1000, 2000, 4000, 8000, 16000, 32000, 64000],
+                   0.15: [1000, 2000, 4000, 8000, 16000, 32000]}
+        replica_lengths, seeds, equilibrate = [2000, 8000], 4, 2000
+
+    def system(nu_bar):
+        rows = [md_row(knudsen, work, nu_bar, c, equilibrate) for c in ladders[nu_bar]]
+        replicas = {}
+        for length in replica_lengths:
+            same = [r for r in rows if r["collect"] == length][:1]
+            same += [md_row(knudsen, work, nu_bar, length, equilibrate, seed=s)
+                     for s in range(2, seeds + 1)]
+            replicas[str(length)] = seed_scatter(same)
+        return dict(nu_bar=nu_bar, rows=rows, seed_scatter=replicas, seeds=seeds)
+
+    # the two systems side by side, one core each (each run is single-threaded)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        systems = list(pool.map(system, (0.05, 0.15)))
+    for s_ in systems:
+        for r in s_["rows"]:
+            r.pop("profile", None)
     # cost of each measurement (nu_bar = 0.05), median of repeats of short runs
     repeats = 1 if args.quick else 3
     short = 200 if args.quick else 1000
@@ -334,7 +370,7 @@ def md_section(args, out, work):
     fig.savefig(os.path.join(out, "md.png"), dpi=120)
     plt.close(fig)
     return dict(systems=systems, costs=costs, fits=fits, equilibrate=equilibrate, short=short,
-                repeats=repeats)
+                repeats=repeats, parallel=2)
 
 
 # ----------------------------------------------------------------------------------------- report
@@ -351,29 +387,41 @@ def report(results, path, quick):
     L = []
     L.append("# What accuracy costs")
     L.append("")
+    measured = results.get("measured", {})
+    when = (", ".join(f"{k} {v}" for k, v in measured.items()) if measured else results["date"])
     L.append(f"Generated by `/usr/bin/python3 bench/accuracy_vs_time.py --build build{' --quick' if quick else ''}` "
-             f"on this machine ({results['date']}, load average at start {results['load']}); do not edit by "
-             "hand. Figures and raw numbers (`accuracy/results.json`) beside this file.")
+             f"on this machine (measured: {when}; load average at start {results['load']:.2f}); do not "
+             "edit by hand. Figures and raw numbers (`accuracy/results.json`) beside this file.")
     L.append("")
     L.append("## Guide: how long to run")
     L.append("")
     L.append("Data-collection time on one core, from the fits of the MD standard errors below "
              "(se = a·t^p) at the paper's L/d = 35 between walls 1:2 at e = 1; add the equilibration "
              "(a few thousand collisions per particle). With N cores, N independent runs (different "
-             "seeds) each 1/N as long give the same standard errors when averaged with `knudsen combine`.")
+             "seeds) each 1/N as long give the same standard errors when averaged with `knudsen combine`. "
+             "The layer-edge and interior-error uncertainties are propagated from the profiles' "
+             "reported standard errors, which section 3 tests against the scatter of independent "
+             "seeds (T's are too small on short runs, q's too large).")
     L.append("")
     L.append("| goal | ν̄ = 0.05 | ν̄ = 0.15 |")
     L.append("|---|---|---|")
 
     def cell(nu, key, target, scale=1.0):
+        rows = next(s for s in m["systems"] if s["nu_bar"] == nu)["rows"]
         fit = m["fits"].get(f"{nu}/{key}")
         t = needed_seconds(fit, target)
-        if t is None:
-            return "— (no fit)"
-        rate = next(s for s in m["systems"] if s["nu_bar"] == nu)["rows"][-1]["rate"]
-        N = next(s for s in m["systems"] if s["nu_bar"] == nu)["rows"][-1]["N"]
+        how = ""
+        if t is None:  # fewer than 3 resolved lengths: 1/sqrt(t) from the longest that has one
+            have = [r for r in rows if r.get(key)]
+            if not have:
+                return f"not resolved up to {rows[-1]['collect']:,} collisions per particle"
+            last = have[-1]
+            t = last["seconds"] * (last[key] / target) ** 2
+            how = f"; 1/√t from the {last['collect']:,} run, the only resolved length" if len(have) == 1 \
+                else "; 1/√t from the longest resolved run"
+        rate, N = rows[-1]["rate"], rows[-1]["N"]
         cpp = t * rate * 2 / N
-        return f"{t / 60:.1f} min ({cpp:,.0f} collisions per particle)"
+        return f"{t / 60:.1f} min ({cpp:,.0f} collisions per particle{how})"
 
     for key, label, target in (("cold_edge_se_lambda", "layer thickness ±0.5 λ_wall, cold wall", 0.5),
                                ("hot_edge_se_lambda", "layer thickness ±0.5 λ_wall, hot wall", 0.5),
@@ -438,7 +486,8 @@ def report(results, path, quick):
     L.append("")
     L.append("![MD standard errors](accuracy/md.png)")
     L.append("")
-    L.append(f"Runs between thermal walls 1:2, e = 1, L/d = 35, 30 strips, all measurements, "
+    L.append(f"Runs between thermal walls 1:2, e = 1, L/d = 35, 30 strips, all measurements (the two "
+             "systems' runs side by side, one core each), "
              f"{m['equilibrate']:,} collisions per particle of equilibration then the tabulated "
              "collection; standard errors from the engine's block averaging (median over the interior "
              "strips, relative), the interior heat-flux error's and the layer edges' from "
@@ -466,6 +515,41 @@ def report(results, path, quick):
                  for nu in (0.05, 0.15)]
         L.append(f"| {key} | {cells[0]} | {cells[1]} |")
     L.append("")
+    L.append("Are the reported standard errors honest? The standard deviation of each interior strip's "
+             f"value over {m['systems'][0]['seeds']} independent seeds, divided by the mean reported "
+             "standard error (median over the strips; 1 when honest, with a sampling uncertainty of "
+             f"about {100 / math.sqrt(2 * (m['systems'][0]['seeds'] - 1)):.0f}% per strip):")
+    L.append("")
+    L.append("| system | collisions per particle | T | ν | q |")
+    L.append("|---|---|---|---|---|")
+    for system in m["systems"]:
+        for length, r in system["seed_scatter"].items():
+            L.append(f"| ν̄ = {system['nu_bar']} | {int(length):,} | {r['T']:.2f} | {r['nu']:.2f} | "
+                     f"{r['q']:.2f} |")
+    L.append("")
+    slopes = {key: [m["fits"].get(f"{nu}/{key}", {}).get("p") for nu in (0.05, 0.15)]
+              for key in ("T_se", "nu_se", "q_se")}
+    def listed(key):
+        return ", ".join(f"{p:.2f}" for p in slopes[key] if p is not None)
+
+    def ratios(q):
+        return ", ".join(f"{r[q]:.2f}" for s_ in m["systems"] for r in s_["seed_scatter"].values())
+
+    L.append(f"Reading the exponents (−0.5 for independent blocks) with the seed-scatter ratios: "
+             f"T and ν fall as t^({listed('T_se')}) and t^({listed('nu_se')}), with ratios "
+             f"{ratios('T')} (T) and {ratios('nu')} (ν): an exponent shallower than −0.5 with "
+             "ratios above 1 means the blocks of the short runs are shorter than the slowest "
+             "relaxation (thermal diffusion across L), so block averaging underestimates the error "
+             f"there. q falls as t^({listed('q_se')}) with ratios {ratios('q')}: ratios below 1 "
+             "mean the reported q errors are too *large*. The flux in a strip carries large "
+             "fluctuations whose time integral is bounded (the energy held between the strip and a "
+             "wall), so consecutive blocks are anti-correlated; block averaging, which assumes "
+             "independent blocks, overestimates the error, and its estimate falls as 1/t until "
+             "the 1/√t part takes over. That is conservative, not wrong: the layer-edge and "
+             "interior-error uncertainties derived from q_se are too wide, never too narrow, on "
+             "short runs. Trust T and ν errors from runs of at least a few thousand collisions "
+             "per particle; for q, the scatter of independent seeds is the better measure.")
+    L.append("")
     L.append(f"Cost of each measurement (ν̄ = 0.05, walls 1:2, e = 1; median of {m['repeats']} runs of "
              f"{m['short']:,} collisions per particle; the machine's load moves these by tens of "
              "per cent — `bench/md_instructions.sh` gives load-independent instruction counts):")
@@ -486,19 +570,38 @@ def main():
     parser.add_argument("--build", default=os.path.join(ROOT, "build"))
     parser.add_argument("--quick", action="store_true", help="small sizes, to check the script")
     parser.add_argument("--docs", default=os.path.join(ROOT, "docs"))
+    parser.add_argument("--sections", nargs="+", default=["bvp", "profiles", "md"],
+                        choices=["bvp", "profiles", "md"],
+                        help="measure only these; the others are taken from the last results.json")
+    parser.add_argument("--report-only", action="store_true",
+                        help="rewrite the report from the last results.json, measuring nothing")
     args = parser.parse_args()
+    if args.report_only:
+        results = json.load(open(os.path.join(args.docs, "accuracy", "results.json")))
+        path = os.path.join(args.docs, "accuracy-vs-time.md")
+        report(results, path, args.quick)
+        print(f"accuracy_vs_time.py: wrote {path}")
+        return
     args.knudsen = os.path.join(args.build, "cli", "knudsen")
     out = os.path.join(args.docs, "accuracy")
     os.makedirs(out, exist_ok=True)
     started = time.time()
     results = dict(date=time.strftime("%Y-%m-%d %H:%M"), load=os.getloadavg()[0])
+    previous = os.path.join(out, "results.json")
+    if set(args.sections) != {"bvp", "profiles", "md"}:
+        if not os.path.exists(previous):
+            sys.exit(f"accuracy_vs_time.py: --sections needs an earlier {previous}")
+        earlier = json.load(open(previous))
+        earlier.setdefault("measured", {k: earlier["date"] for k in ("bvp", "profiles", "md")})
+        results = dict(earlier, date=results["date"], load=results["load"])
+    sections = dict(bvp=lambda work: bvp_section(args, out),
+                    profiles=lambda work: profiles_section(args, out, work),
+                    md=lambda work: md_section(args, out, work))
     with tempfile.TemporaryDirectory() as work:
-        results["bvp"] = bvp_section(args, out)
-        print(f"accuracy_vs_time.py: BVP done ({time.time() - started:.0f} s)", flush=True)
-        results["profiles"] = profiles_section(args, out, work)
-        print(f"accuracy_vs_time.py: profiles done ({time.time() - started:.0f} s)", flush=True)
-        results["md"] = md_section(args, out, work)
-        print(f"accuracy_vs_time.py: MD done ({time.time() - started:.0f} s)", flush=True)
+        for name in args.sections:
+            results[name] = sections[name](work)
+            results.setdefault("measured", {})[name] = time.strftime("%Y-%m-%d %H:%M")
+            print(f"accuracy_vs_time.py: {name} done ({time.time() - started:.0f} s)", flush=True)
     results["seconds"] = time.time() - started
     with open(os.path.join(out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
