@@ -26,13 +26,17 @@ GlobalTotals operator+(GlobalTotals a, const GlobalTotals& b) {
   return a;
 }
 
-// Sums over all blocks, and over all blocks but one (the jackknife's leave-one-out samples).
+// Sums over all blocks, and over all blocks but one group of consecutive blocks (the jackknife's
+// leave-one-out samples). The groups are the blocks themselves, or pairs, quadruples, ... of them
+// for the blocking analysis below.
 struct BlockSums {
   std::vector<const Block*> blocks;
   GlobalTotals global_total;
   StripSums strip_total;
+  std::vector<GlobalTotals> group_global;  // per group of consecutive blocks
+  std::vector<StripSums> group_strips;
 
-  explicit BlockSums(const std::vector<Block>& all, int strips) {
+  BlockSums(const std::vector<Block>& all, int strips) : strips_(strips) {
     strip_total.reset(strips);
     for (const Block& block : all) {
       blocks.push_back(&block);
@@ -40,18 +44,58 @@ struct BlockSums {
       for (std::size_t k = 0; k < strip_total.data.size(); ++k)
         strip_total.data[k] += block.strips.data[k];
     }
+    group(blocks.size());
   }
-  std::size_t count() const { return blocks.size(); }
+  // Groups the blocks into `groups` runs of consecutive blocks (sizes differing by at most one).
+  void group(std::size_t groups) {
+    group_global.assign(groups, GlobalTotals{});
+    group_strips.assign(groups, StripSums{});
+    for (std::size_t g = 0; g < groups; ++g) {
+      group_strips[g].reset(strips_);
+      for (std::size_t b = g * blocks.size() / groups; b < (g + 1) * blocks.size() / groups; ++b) {
+        group_global[g] = group_global[g] + blocks[b]->global;
+        for (std::size_t k = 0; k < strip_total.data.size(); ++k)
+          group_strips[g].data[k] += blocks[b]->strips.data[k];
+      }
+    }
+  }
+  std::size_t count() const { return group_global.size(); }
   GlobalTotals global(long without) const {
     return without < 0 ? global_total
-                       : global_total - blocks[static_cast<std::size_t>(without)]->global;
+                       : global_total - group_global[static_cast<std::size_t>(without)];
   }
   double strip(long without, int field, int s) const {
     const double total = strip_total.field(field)[s];
     return without < 0 ? total
-                       : total - blocks[static_cast<std::size_t>(without)]->strips.field(field)[s];
+                       : total - group_strips[static_cast<std::size_t>(without)].field(field)[s];
   }
+
+ private:
+  int strips_;
 };
+
+// Block averaging with a blocking analysis (Flyvbjerg & Petersen 1989): the jackknife error over
+// the blocks, then over pairs, quadruples, ... of consecutive blocks while at least 16 groups
+// remain; the largest is reported. Blocks shorter than the slowest correlation time make the
+// error over the blocks themselves too small, and longer groups see more of that correlation
+// (T between thermal walls: 1.9-2.0x too small at 2,000 collisions per particle with 64 blocks,
+// measured against independent seeds by bench/accuracy_vs_time.py). The largest over the
+// levels is never smaller than the plain block error: conservative where blocks are
+// anti-correlated (q), closer to honest where they are correlated (T).
+constexpr std::size_t fewest_groups = 16;
+
+template <class Estimator>
+Estimate blocked_jackknife(BlockSums& sums, Estimator&& estimate) {
+  const std::size_t B = sums.blocks.size();
+  Estimate result = jackknife(B, estimate);  // sums are grouped by block between calls
+  for (std::size_t groups = B / 2; groups >= fewest_groups; groups /= 2) {
+    sums.group(groups);
+    const Estimate level = jackknife(groups, estimate);
+    if (level.error > result.error) result.error = level.error;
+  }
+  if (sums.count() != B) sums.group(B);
+  return result;
+}
 
 // Relative linear trend of per-block values over the collection: slope × duration / mean.
 double relative_drift(const std::vector<double>& time, const std::vector<double>& value) {
@@ -147,7 +191,7 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
 
   const Quantities& q = measurements->quantities();
   const int S = measurements->strip_count();
-  const BlockSums sums(measurements->blocks(), S);
+  BlockSums sums(measurements->blocks(), S);
   const std::size_t B = sums.count();
   out.blocks = B;
   if (B == 0) return out;
@@ -161,7 +205,7 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
 
   // ---- global quantities
   auto global = [&](auto&& f) {
-    return jackknife(B, [&](long without) { return f(sums.global(without)); });
+    return blocked_jackknife(sums, [&](long without) { return f(sums.global(without)); });
   };
   out.T_mean = global(
       [&](const GlobalTotals& g) { return 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration); });
@@ -240,7 +284,7 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
     ProfileColumn c;
     c.name = name;
     for (int s = 0; s < S; ++s) {
-      const Estimate e = jackknife(B, [&](long without) { return f(without, s); });
+      const Estimate e = blocked_jackknife(sums, [&](long without) { return f(without, s); });
       c.value.push_back(e.value);
       c.error.push_back(e.error);
     }
