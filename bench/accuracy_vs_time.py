@@ -419,6 +419,11 @@ def report(results, path, quick):
             t = last["seconds"] * (last[key] / target) ** 2
             how = f"; 1/√t from the {last['collect']:,} run, the only resolved length" if len(have) == 1 \
                 else "; 1/√t from the longest resolved run"
+        first = next((r for r in rows if r.get(key)), None)
+        if first is not None and first[key] <= target and t < first["seconds"]:
+            # the fit would extrapolate below the shortest run that resolved the quantity at all
+            return (f"≤ {first['seconds'] / 60:.1f} min ({first['collect']:,} collisions per particle, "
+                    "the shortest run that resolves it, already meets the goal)")
         rate, N = rows[-1]["rate"], rows[-1]["N"]
         cpp = t * rate * 2 / N
         return f"{t / 60:.1f} min ({cpp:,.0f} collisions per particle{how})"
