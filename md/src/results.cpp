@@ -26,17 +26,31 @@ GlobalTotals operator+(GlobalTotals a, const GlobalTotals& b) {
   return a;
 }
 
+// Block averaging with a blocking analysis (Flyvbjerg & Petersen 1989): the jackknife error over
+// the blocks, then over pairs, quadruples, ... of consecutive blocks while at least 16 groups
+// remain; the largest is reported. Blocks shorter than the slowest correlation time make the
+// error over the blocks themselves too small, and longer groups see more of that correlation
+// (T between thermal walls: 1.9-2.0x too small at 2,000 collisions per particle with 64 plain
+// blocks, 1.5x with this analysis, both measured against independent seeds by
+// bench/accuracy_vs_time.py: docs/accuracy-vs-time.md at commits 5170455 and 97aa587). The
+// largest over the levels is never smaller than the plain block error: conservative where blocks
+// are anti-correlated (q), closer to honest where they are correlated (T).
+constexpr std::size_t fewest_groups = 16;
+
 // Sums over all blocks, and over all blocks but one group of consecutive blocks (the jackknife's
-// leave-one-out samples). The groups are the blocks themselves, or pairs, quadruples, ... of them
-// for the blocking analysis below.
+// leave-one-out samples), for each level of the blocking analysis: the blocks themselves, then
+// pairs, quadruples, ... of them. Every level is summed once, here; `use` selects one.
 struct BlockSums {
+  struct Level {
+    std::vector<GlobalTotals> global;  // per group of consecutive blocks
+    std::vector<StripSums> strips;
+  };
   std::vector<const Block*> blocks;
   GlobalTotals global_total;
   StripSums strip_total;
-  std::vector<GlobalTotals> group_global;  // per group of consecutive blocks
-  std::vector<StripSums> group_strips;
+  std::vector<Level> levels;  // levels[0]: one group per block
 
-  BlockSums(const std::vector<Block>& all, int strips) : strips_(strips) {
+  BlockSums(const std::vector<Block>& all, int strips) {
     strip_total.reset(strips);
     for (const Block& block : all) {
       blocks.push_back(&block);
@@ -44,56 +58,52 @@ struct BlockSums {
       for (std::size_t k = 0; k < strip_total.data.size(); ++k)
         strip_total.data[k] += block.strips.data[k];
     }
-    group(blocks.size());
-  }
-  // Groups the blocks into `groups` runs of consecutive blocks (sizes differing by at most one).
-  void group(std::size_t groups) {
-    group_global.assign(groups, GlobalTotals{});
-    group_strips.assign(groups, StripSums{});
-    for (std::size_t g = 0; g < groups; ++g) {
-      group_strips[g].reset(strips_);
-      for (std::size_t b = g * blocks.size() / groups; b < (g + 1) * blocks.size() / groups; ++b) {
-        group_global[g] = group_global[g] + blocks[b]->global;
-        for (std::size_t k = 0; k < strip_total.data.size(); ++k)
-          group_strips[g].data[k] += blocks[b]->strips.data[k];
-      }
+    for (std::size_t groups = blocks.size(); levels.empty() || groups >= fewest_groups;
+         groups /= 2) {
+      levels.push_back(grouped(groups, strips));
+      if (groups < 2) break;
     }
+    use(0);
   }
-  std::size_t count() const { return group_global.size(); }
+  std::size_t count() const { return current_->global.size(); }
+  void use(std::size_t level) { current_ = &levels[level]; }
   GlobalTotals global(long without) const {
     return without < 0 ? global_total
-                       : global_total - group_global[static_cast<std::size_t>(without)];
+                       : global_total - current_->global[static_cast<std::size_t>(without)];
   }
   double strip(long without, int field, int s) const {
     const double total = strip_total.field(field)[s];
-    return without < 0 ? total
-                       : total - group_strips[static_cast<std::size_t>(without)].field(field)[s];
+    return without < 0
+               ? total
+               : total - current_->strips[static_cast<std::size_t>(without)].field(field)[s];
   }
 
  private:
-  int strips_;
+  // The blocks in `groups` runs of consecutive blocks (sizes differing by at most one).
+  Level grouped(std::size_t groups, int strips) const {
+    Level level{std::vector<GlobalTotals>(groups), std::vector<StripSums>(groups)};
+    for (std::size_t g = 0; g < groups; ++g) {
+      level.strips[g].reset(strips);
+      for (std::size_t b = g * blocks.size() / groups; b < (g + 1) * blocks.size() / groups; ++b) {
+        level.global[g] = level.global[g] + blocks[b]->global;
+        for (std::size_t k = 0; k < strip_total.data.size(); ++k)
+          level.strips[g].data[k] += blocks[b]->strips.data[k];
+      }
+    }
+    return level;
+  }
+  const Level* current_ = nullptr;
 };
-
-// Block averaging with a blocking analysis (Flyvbjerg & Petersen 1989): the jackknife error over
-// the blocks, then over pairs, quadruples, ... of consecutive blocks while at least 16 groups
-// remain; the largest is reported. Blocks shorter than the slowest correlation time make the
-// error over the blocks themselves too small, and longer groups see more of that correlation
-// (T between thermal walls: 1.9-2.0x too small at 2,000 collisions per particle with 64 blocks,
-// measured against independent seeds by bench/accuracy_vs_time.py). The largest over the
-// levels is never smaller than the plain block error: conservative where blocks are
-// anti-correlated (q), closer to honest where they are correlated (T).
-constexpr std::size_t fewest_groups = 16;
 
 template <class Estimator>
 Estimate blocked_jackknife(BlockSums& sums, Estimator&& estimate) {
-  const std::size_t B = sums.blocks.size();
-  Estimate result = jackknife(B, estimate);  // sums are grouped by block between calls
-  for (std::size_t groups = B / 2; groups >= fewest_groups; groups /= 2) {
-    sums.group(groups);
-    const Estimate level = jackknife(groups, estimate);
-    if (level.error > result.error) result.error = level.error;
+  sums.use(0);
+  Estimate result = jackknife(sums.count(), estimate);
+  for (std::size_t level = 1; level < sums.levels.size(); ++level) {
+    sums.use(level);
+    result.error = std::max(result.error, jackknife(sums.count(), estimate).error);
   }
-  if (sums.count() != B) sums.group(B);
+  sums.use(0);  // the plain blocks for everything else (the energy balance's own jackknife)
   return result;
 }
 
