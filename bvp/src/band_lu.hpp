@@ -3,11 +3,12 @@
 // layout of SUNBandMatrix and LAPACK's dgbtrf): element (i, j) at data[j * ld + smu + i − j], with
 // smu = mu + ml stored superdiagonals (the ml extra ones receive the fill-in of row interchanges)
 // and ld = smu + ml + 1. The algorithm is LINPACK's dgbfa/dgbsl, as in SUNDIALS' bandGBTRF. The
-// caller owns the storage; nothing is allocated. Why not SUNDIALS' own SUNDlsMat_bandGBTRF/GBTRS
-// (same algorithm, same storage): swapped in, whole solves took 10–15% longer (bench_bvp, Fig. 8
-// at orders 4 and 6, tol 1e-6 and 1e-9, medians of 5), because it does not skip the zero
-// multipliers and zero right-hand-side entries that the condensed system's block structure
-// leaves in the band; and it needs an array of column pointers per call.
+// caller owns the storage; nothing is allocated.
+// Why not SUNDIALS' own SUNDlsMat_bandGBTRF/GBTRS (same algorithm, same storage)? Swapped in for
+// band_factor/band_solve one for one (an experiment, not kept), whole solves took 10–15% longer
+// (bench_bvp, Fig. 8 at orders 4 and 6, tol 1e-6 and 1e-9, medians of 5): it does not skip the
+// zero multipliers and zero right-hand-side entries that the condensed system's block structure
+// leaves in the band, and it needs an array of column pointers per call.
 
 #include <algorithm>
 #include <cmath>

@@ -217,11 +217,11 @@ def figure_section(record, mode):
     return lines
 
 
-def edge_in_lambda(wall):
-    """(edge, sigma) in units of lambda_wall, or None."""
-    if wall.get("error_edge") is None:
+def edge_in_lambda(wall, method="error_edge"):
+    """(edge, sigma) of `method` (error_edge or dTdx_edge) in units of lambda_wall, or None."""
+    if wall.get(method) is None:
         return None
-    return wall["error_edge"] / wall["lambda_wall"], wall["error_edge_uncertainty"] / wall["lambda_wall"]
+    return wall[method] / wall["lambda_wall"], wall[method + "_uncertainty"] / wall["lambda_wall"]
 
 
 def findings_section(result):
@@ -257,10 +257,11 @@ def findings_section(result):
         cells = []
         for wall in ("cold", "hot"):
             w = walls[wall]
-            if w.get("dTdx_edge") is None:
+            found = edge_in_lambda(w, "dTdx_edge")
+            if found is None:
                 cells.append(f"{wall}: none")
                 continue
-            edge, sigma = w["dTdx_edge"] / w["lambda_wall"], w["dTdx_edge_uncertainty"] / w["lambda_wall"]
+            edge, sigma = found
             if name != "fig2":  # the paper gives no position for Fig. 5, only "subtle"
                 cells.append(f"{wall}: {edge:.1f} ± {sigma:.1f} λ = {w['dTdx_edge']:.2f} L")
                 continue
