@@ -7,9 +7,13 @@ project(knudsen VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-# ISO C++ (not gnu++): this also turns off floating-point contraction (FMA), so results do not
-# depend on which instructions the compiler happens to choose.
 set(CMAKE_CXX_EXTENSIONS OFF)
+# No floating-point contraction (a*b + c fused into one FMA), so that results do not depend on
+# which instructions the compiler may use: MD trajectories and BVP solutions are then the same
+# bit for bit whatever -march a user adds. (GCC 12 contracts in C++ even with -std=c++20 once
+# FMA is available, e.g. with -march=x86-64-v3; the default x86-64 target has no FMA.) Measured:
+# -march=x86-64-v3 gave 5-9% fewer instructions but no faster solves or collisions here.
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
