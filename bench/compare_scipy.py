@@ -8,9 +8,10 @@ scipy gets knudsen's fast f for free). Both start from the same first guess on t
 11-node mesh and are asked for the same tolerance: for scipy the RMS collocation residual
 |y' - f| / (1 + |f|) per interval, for knudsen that and its error estimate.
 
-A second scipy configuration is what a scipy user would write: the Jenkins closure (eqs 7, 16,
-19, 20) as a numpy function of the same variables, and no Jacobian (scipy's finite differences).
-It is checked against knudsen's right-hand side to 1e-12 before use.
+A second scipy configuration is what a scipy user would write: the closure as a numpy function of
+the same variables (Jenkins: eqs 7, 16, 19, 20; Garzo-Dufty: eqs 8-16, 21, 22, its dn/dx term
+carried through dP/dx = 0), and no Jacobian (scipy's finite differences). Each is checked against
+knudsen's right-hand side to 1e-12 before use, over states from dilute to past random close packing.
 
 Accuracy is measured the same way for both: the largest relative error of T and nu over 2001
 uniform points against a reference solution (knudsen at tol 1e-11, order 8; bench_bvp computes
@@ -20,6 +21,8 @@ machine; knudsen's come from bench_bvp (Google Benchmark), scipy's from time.per
     /usr/bin/python3 bench/compare_scipy.py --build build --repetitions 7
 
 writes docs/bvp-benchmark.md (the table) and docs/bvp-accuracy-vs-time.png (the plot).
+For a quick look, `--scipy-only --cases fig8a` runs only scipy (both configurations) on the
+cases whose name contains fig8a and prints the rows; either option means no docs are written.
 """
 
 import argparse
@@ -106,12 +109,34 @@ class Conduction:
         return np.exp(y[0]), nu
 
 
-class NumpyJenkins:
-    """Jenkins (1998) with Carnahan-Starling in numpy: the same equations as Conduction.fun."""
+class NumpyClosure:
+    """A closure written in numpy, in the variables of Conduction.fun (what a scipy user would
+    write): a subclass gives fun(x, y); check() compares it with knudsen's compiled rhs."""
 
     def __init__(self, conduction, e, L_over_d):
         self.conduction = conduction
         self.e, self.d = e, 1.0 / L_over_d
+
+    def check(self):
+        """The largest relative difference from knudsen's rhs over 2000 random states: T from
+        0.05 to 150 (colder than the cold wall, hotter than ratio 100), nu from 0.0025 to 0.95
+        (past random close packing); RuntimeError above 1e-12 or where either is not finite. What
+        is left, about 1e-14, is the round-off of 1 - nu near nu = 0.95 amplified by
+        g0 ~ (1 - nu)^-3; below random close packing it is about 3e-15."""
+        rng = np.random.default_rng(1)
+        m = 2000
+        x = rng.uniform(0, 1, m)
+        y = np.vstack([rng.uniform(-3, 5, m), rng.uniform(-6, 3, m), rng.uniform(-500, 500, m),
+                       rng.uniform(0, 0.2, m)])
+        ours, theirs = self.fun(x, y), self.conduction.fun(x, y)
+        worst = np.max(np.abs(ours - theirs) / (1e-300 + np.abs(theirs)))
+        if not worst <= 1e-12:  # NaN fails too
+            raise RuntimeError(f"{type(self).__name__} differs from knudsen's rhs by {worst:.1e}")
+        return worst
+
+
+class NumpyJenkins(NumpyClosure):
+    """Jenkins (1998) with Carnahan-Starling in numpy: the same equations as Conduction.fun."""
 
     def fun(self, x, y):
         theta, z, q = y[0], y[1], y[2]
@@ -129,15 +154,49 @@ class NumpyJenkins:
         gamma = 24 * nu * g0 / (d * math.sqrt(pi)) * (1 - self.e) * n * T ** 1.5  # eq 20
         return np.vstack([-q / (T * K), P_T / P_nu * q / (K * nu_z), -gamma, nu])
 
-    def check(self):
-        rng = np.random.default_rng(1)
-        x = rng.uniform(0, 1, 50)
-        y = np.vstack([rng.uniform(-3, 1, 50), rng.uniform(-6, 3, 50), rng.uniform(-500, 500, 50),
-                       rng.uniform(0, 0.2, 50)])
-        ours, theirs = self.fun(x, y), self.conduction.fun(x, y)
-        worst = np.max(np.abs(ours - theirs) / (1e-300 + np.abs(theirs)))
-        if worst > 1e-12:
-            raise RuntimeError(f"the numpy Jenkins closure differs from knudsen's by {worst:.1e}")
+
+class NumpyGarzoDufty(NumpyClosure):
+    """Garzo & Dufty (1999) with Carnahan-Starling in numpy: the same equations as Conduction.fun.
+    q = -K dT/dx - M dn/dx (eq 8) with dn/dx = -(6/(pi d^3)) (P_T/P_nu) dT/dx from dP/dx = 0
+    (eq 17), so q = -A dT/dx with A = K - (6/(pi d^3)) M P_T/P_nu."""
+
+    def fun(self, x, y):
+        theta, z, q = y[0], y[1], y[2]
+        T = np.exp(theta)
+        sigma = 1.0 / (1.0 + np.exp(-z))
+        nu, nu_z = sigma, sigma * (1.0 - sigma)  # pole 1
+        e, d, pi = self.e, self.d, math.pi
+        g0 = (2 - nu) / (2 * (1 - nu) ** 3)  # eq 16
+        dg0 = (5 - 2 * nu) / (2 * (1 - nu) ** 4)
+        c = 32 * (1 - e) * (1 - 2 * e ** 2) / (81 - 17 * e + 30 * e ** 2 * (1 - e))  # eq 13
+        zeta = 5 / 12 * (1 - e ** 2) * (1 + 3 / 32 * c) * g0  # eq 11
+        nu_k = (1 + e) / 3 * (1 + 33 / 16 * (1 - e) + (19 - 3 * e) / 1024 * c) * g0  # eq 10
+        p = 1 + 2 * (1 + e) * nu * g0  # eq 12
+        dp = 2 * (1 + e) * (g0 + nu * dg0)
+        kappa_k = 2 / 3 * (1 + (1 + p) * c / 2 + 3 / 5 * (1 + e) ** 2 * nu * g0 * (  # eq 9
+            2 * e - 1 + ((1 + e) / 2 - 5 / (3 * (1 + e))) * c)) / (nu_k - 2 * zeta)
+        # eqs 14-15, with n d ln g0/dn = nu g0'/g0 (not nu g0') and
+        # (p*/3)(1 + n d ln p*/dn) c* = (c*/3)(p* + nu dp*/dnu)
+        n_dln_g0 = nu * dg0 / g0
+        mu_k = 2 * ((1 + n_dln_g0) * zeta * kappa_k + c / 3 * (p + nu * dp)
+                    - 4 / 5 * (1 + e) * (e * (1 - e) + (4 / 3 + e * (1 - e)) * c / 4) * nu * g0
+                    * (1 + n_dln_g0 / 2)) / (2 * nu_k - 3 * zeta)
+        collisional = 1 + 6 / 5 * (1 + e) * nu * g0
+        K = 75 / (64 * d ** 2 * math.sqrt(pi)) * np.sqrt(T) * (  # eq 8, dT/dx term
+            kappa_k * collisional + 256 / (25 * pi) * (1 + e) * (1 + 7 / 32 * c) * nu ** 2 * g0)
+        M = 25 * math.sqrt(pi) / 128 * d * T ** 1.5 * mu_k * collisional / nu  # eq 8, dn/dx term
+        dn_dnu = 6 / (pi * d ** 3)
+        n = dn_dnu * nu
+        P_T = n * p  # eq 21: P = n T p*
+        P_nu = dn_dnu * T * (p + nu * dp)
+        # eq 22
+        gamma = 12 * nu * g0 / (d * math.sqrt(pi)) * (1 - e ** 2) * (1 + 3 / 32 * c) * n * T ** 1.5
+        r = P_T / P_nu  # eq 17: dnu/dx = -r dT/dx
+        A = K - dn_dnu * M * r
+        return np.vstack([-q / (T * A), r * q / (A * nu_z), -gamma, nu])
+
+
+NUMPY_CLOSURES = {"jenkins": NumpyJenkins, "garzo-dufty": NumpyGarzoDufty}
 
 
 def load_library(build):
@@ -223,7 +282,7 @@ def write_table(path, knudsen, scipy, scipy_numpy, command):
         "for both (see the script's docstring). *error*: the largest relative error of T and ν "
         "over 2001 points against knudsen at tol 1e-11, order 8. *scipy*: solve_bvp calling "
         "knudsen's compiled right-hand side and Jacobian; *scipy, numpy f*: solve_bvp with the "
-        "Jenkins closure written in numpy and no Jacobian (Jenkins cases only). *speed-up*: "
+        "case's closure (Jenkins or Garzó–Dufty) written in numpy and no Jacobian. *speed-up*: "
         "scipy's time over knudsen's (order 6) at the same tolerance, for each scipy column.",
         "",
         "| case | tol | knudsen order 4 | knudsen order 6 | knudsen order 8 | scipy | "
@@ -300,30 +359,37 @@ def main():
     parser.add_argument("--build", default="build")
     parser.add_argument("--docs", default="docs")
     parser.add_argument("--repetitions", type=int, default=7)
+    parser.add_argument("--cases", default="",
+                        help="only the cases whose name contains this (writes no docs)")
+    parser.add_argument("--scipy-only", action="store_true",
+                        help="run only scipy, print its rows (writes no docs)")
     args = parser.parse_args()
     command = "/usr/bin/python3 bench/compare_scipy.py " + " ".join(sys.argv[1:])
     library = load_library(args.build)
     work = os.path.join(args.build, "bench", "compare-scipy")
     os.makedirs(work, exist_ok=True)
 
-    knudsen = run_knudsen(args.build, args.repetitions)
+    knudsen = {} if args.scipy_only else run_knudsen(args.build, args.repetitions)
     scipy, scipy_numpy = {}, {}
     for case in CASES:
+        if args.cases not in case[0]:
+            continue
         exact = reference(args.build, case, work)
         problem = Conduction(library, *case[1:])
-        numpy_closure = None
-        if case[1] == "jenkins":
-            numpy_closure = NumpyJenkins(problem, case[3], case[5])
-            numpy_closure.check()
+        numpy_closure = NUMPY_CLOSURES[case[1]](problem, case[3], case[5])
+        worst = numpy_closure.check()
+        print(f"numpy closure {case[0]}: largest relative difference from knudsen's rhs "
+              f"{worst:.1e}", file=sys.stderr)
         for tol in TOLERANCES:
             row = run_scipy(problem, tol, exact, args.repetitions)
             scipy[(case[0], tol)] = row
             print(f"scipy {case[0]} tol {tol:.0e}: {row}", file=sys.stderr)
-            if numpy_closure:
-                row = run_scipy(problem, tol, exact, args.repetitions, fun=numpy_closure.fun)
-                scipy_numpy[(case[0], tol)] = row
-                print(f"scipy+numpy {case[0]} tol {tol:.0e}: {row}", file=sys.stderr)
+            row = run_scipy(problem, tol, exact, args.repetitions, fun=numpy_closure.fun)
+            scipy_numpy[(case[0], tol)] = row
+            print(f"scipy+numpy {case[0]} tol {tol:.0e}: {row}", file=sys.stderr)
 
+    if args.scipy_only or args.cases:  # the docs come from full runs only
+        return
     os.makedirs(args.docs, exist_ok=True)
     write_table(os.path.join(args.docs, "bvp-benchmark.md"), knudsen, scipy, scipy_numpy, command)
     plot(os.path.join(args.docs, "bvp-accuracy-vs-time.png"), knudsen, scipy, scipy_numpy)
