@@ -1,5 +1,6 @@
 // knudsen combine: independent runs of one system (different seeds, e.g. one per core) combined
-// into one profile with the standard errors of the mean.
+// into one profile with the standard errors of the mean, scaled up where the runs scatter more
+// than their single-run errors say.
 
 #include <iostream>
 
@@ -38,7 +39,7 @@ void run_combine(const CombineOptions& o) {
 const bool registered = register_command(
     {"combine",
      "Mean of independent runs of one system (different seeds), with the standard errors of the "
-     "mean: spread a long run over cores",
+     "mean, checked against the runs' scatter: spread a long run over cores",
      [](CLI::App& app) -> std::function<void()> {
        auto o = std::make_shared<CombineOptions>();
        app.add_option("inputs", o->inputs,

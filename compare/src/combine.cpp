@@ -1,5 +1,6 @@
 #include "knudsen/compare/combine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <set>
@@ -32,7 +33,109 @@ std::string system_line(const Table& t, std::string* seed) {
   return {};
 }
 
+// The check of one quantity recorded in the output's comments (and, when it scales, in the
+// warnings); returns the factor for its _se: R when significant, else 1.
+double scatter_factor(const std::vector<Table>& runs, const std::string& name,
+                      std::vector<std::string>& comments, std::vector<std::string>& warnings) {
+  const ScatterCheck check = check_scatter(runs, name);
+  // a zero error where the runs differ contradicts their scatter, and no factor can mend it
+  for (const std::size_t i : check.left_out) {
+    const auto differs = [&](const Table& run) {
+      return run.column(name)[i] != runs.front().column(name)[i];
+    };
+    if (std::any_of(runs.begin(), runs.end(), differs)) {
+      warnings.push_back(fmt::format(
+          "{}: {}_se is zero in some run at x = {} although the runs differ there: the combined "
+          "{}_se understates the error there",
+          name, name, runs.front().column("x")[i], name));
+      break;
+    }
+  }
+  const std::string left_out =
+      check.left_out.empty() ? ""
+                             : fmt::format(" ({} of {} strips left out: a zero {}_se in some run)",
+                                           check.left_out.size(), runs.front().rows(), name);
+  if (check.dof == 0) {
+    comments.push_back(fmt::format(
+        "knudsen combine: {}: scatter not checked: every strip has a zero {}_se in some run", name,
+        name));
+    return 1.0;
+  }
+  const double R = check.birge_ratio();
+  const std::string stats =
+      fmt::format("R = {:.3f} (chi2 = {:.4g}, dof = {}; significant above R = {:.3f}){}", R,
+                  check.chi2, check.dof, check.significant_ratio(), left_out);
+  if (!check.significant()) {
+    comments.push_back(fmt::format("knudsen combine: {}: {}: {}_se not scaled", name, stats, name));
+    return 1.0;
+  }
+  comments.push_back(
+      fmt::format("knudsen combine: {}: {}: {}_se multiplied by {:.3f}", name, stats, name, R));
+  warnings.push_back(fmt::format(
+      "{}: the runs scatter {:.2f} times more than their standard errors say (chi2 = {:.4g} for "
+      "{} degrees of freedom, beyond 2 sigma): {}_se multiplied by {:.3f}",
+      name, R, check.chi2, check.dof, name, R));
+  return R;
+}
+
+std::string base_name(const std::string& se_name) {
+  return se_name.substr(0, se_name.size() - 3);
+}
+
 }  // namespace
+
+// Why the weighted mean. Let run r's value in a strip scatter, Gaussian, with variance
+// s_r² = k²σ_r² about the truth (k = 1 when the stated σ_r are right). About the inverse-variance
+// weighted mean x̃, Σ_r (x_r − x̃)²/σ_r² is k² times a χ² with n − 1 degrees of freedom for any
+// unequal σ_r, so E[χ²] = k²(n − 1) exactly and its spread is known. About the plain mean x̄ (the
+// profile's mean), Var(x_r − x̄) = s_r²(1 − 2/n) + Σ_j s_j²/n², so E[χ²] = k²(n − 2 + Σσ² Σσ⁻²/n²),
+// which exceeds k²(n − 1) whenever the σ_r differ (Cauchy–Schwarz) and would read unequal errors
+// as underestimated. So R² = χ²/dof estimates k² without bias, and R scales the plain mean's
+// standard error √(Σσ²)/n to its true k√(Σσ²)/n. The σ_r are taken as exact; their own noise
+// (E[1/σ̂²] = σ⁻²(G − 1)/(G − 3) for a jackknife over G groups: +15% at G = 16) raises E[χ²] by up
+// to that much, towards larger errors.
+ScatterCheck check_scatter(const std::vector<Table>& runs, const std::string& name) {
+  ScatterCheck check;
+  if (runs.empty()) return check;
+  const std::size_t rows = runs.front().rows();
+  for (std::size_t i = 0; i < rows; ++i) {
+    double weights = 0, weighted_sum = 0;
+    for (const auto& run : runs) {
+      const double se = run.column(name + "_se")[i];
+      if (!(se > 0)) {
+        weights = 0;
+        break;
+      }
+      weights += 1 / (se * se);
+      weighted_sum += run.column(name)[i] / (se * se);
+    }
+    if (weights == 0) {
+      check.left_out.push_back(i);
+      continue;
+    }
+    const double mean = weighted_sum / weights;
+    for (const auto& run : runs)
+      check.chi2 += std::pow((run.column(name)[i] - mean) / run.column(name + "_se")[i], 2);
+    check.dof += runs.size() - 1;
+  }
+  return check;
+}
+
+double ScatterCheck::birge_ratio() const {
+  return dof > 0 ? std::sqrt(chi2 / double(dof)) : 0.0;
+}
+
+// χ²/dof has mean 1 and standard deviation √(2/dof) for independent strips; beyond two of these
+// it is exceeded by chance with probability 5.0% at dof = 1, 3.5% at 28, 3.0% at 84 and 2.3% as
+// dof → ∞ (scipy.stats.chi2.sf(dof + 2√(2 dof), dof)). Neighbouring strips of one run are
+// correlated (a slow mode shifts a whole profile), which leaves E[χ²] = dof but widens its
+// spread: the effective dof is smaller, and a limit from it would be higher. The limit keeps the
+// spread of independent strips, the more eager of the two: a chance excess of correlated strips
+// is then scaled more often than 2–5% of the time, making those errors wider than needed — the
+// safe side, as never scaling down is.
+double ScatterCheck::significant_ratio() const {
+  return dof > 0 ? std::sqrt(1 + 2 * std::sqrt(2 / double(dof))) : 0.0;
+}
 
 Table combine_runs(const std::vector<Table>& runs, std::vector<std::string>& warnings) {
   if (runs.size() < 2) throw InputError("combine: at least two runs are needed");
@@ -78,8 +181,13 @@ Table combine_runs(const std::vector<Table>& runs, std::vector<std::string>& war
   out.comments = first.comments;
   out.comments.push_back(
       fmt::format("knudsen combine: mean of {} independent runs ({}); *_se the "
-                  "standard error of the mean",
+                  "standard error of the mean, scaled up where the runs scatter more than "
+                  "their errors say",
                   runs.size(), sources));
+  out.comments.push_back(
+      "knudsen combine: scatter check: chi2 = sum over strips and runs of (x - weighted mean)^2 / "
+      "se^2, dof = strips x (runs - 1); NAME_se is multiplied by R = sqrt(chi2/dof) when "
+      "chi2/dof > 1 + 2 sqrt(2/dof) (2 sigma), never divided");
   for (std::size_t c = 0; c < first.columns(); ++c) {
     const std::string& name = first.names()[c];
     std::vector<double> values(first.rows(), 0.0);
@@ -87,6 +195,10 @@ Table combine_runs(const std::vector<Table>& runs, std::vector<std::string>& war
       for (const auto& run : runs)
         for (std::size_t i = 0; i < values.size(); ++i) values[i] += std::pow(run.column(c)[i], 2);
       for (double& v : values) v = std::sqrt(v) / n;
+      if (first.has(base_name(name))) {
+        const double factor = scatter_factor(runs, base_name(name), out.comments, warnings);
+        for (double& v : values) v *= factor;
+      }
     } else if (name == "x") {
       values = first.column(c);
     } else {

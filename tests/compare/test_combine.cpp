@@ -1,4 +1,6 @@
 #include <cmath>
+#include <random>
+#include <string>
 
 #include <doctest/doctest.h>
 
@@ -21,12 +23,13 @@ Table run(const char* name, int seed, std::vector<double> T, std::vector<double>
 
 TEST_CASE("combine: the mean of the runs and the standard error of the mean") {
   std::vector<std::string> warnings;
-  // T = 1.0 ± 0.03 and 1.2 ± 0.04: mean 1.1, se √(0.03² + 0.04²)/2 = 0.05/2 = 0.025
+  // T = 1.0 ± 0.03 and 1.05 ± 0.04: mean 1.025, se √(0.03² + 0.04²)/2 = 0.05/2 = 0.025; the runs
+  // agree within their errors (χ² = 0.05²/0.05² + 0.1²/0.02 = 1.5 for 2 dof), so nothing is scaled
   const Table c = compare::combine_runs(
-      {run("a.csv", 1, {1.0, 2.0}, {0.03, 0.1}), run("b.csv", 2, {1.2, 2.2}, {0.04, 0.1})},
+      {run("a.csv", 1, {1.0, 2.0}, {0.03, 0.1}), run("b.csv", 2, {1.05, 2.1}, {0.04, 0.1})},
       warnings);
   CHECK(c.column("x") == std::vector<double>{0.1, 0.2});
-  CHECK(c.column("T")[0] == doctest::Approx(1.1));
+  CHECK(c.column("T")[0] == doctest::Approx(1.025));
   CHECK(c.column("T_se")[0] == doctest::Approx(0.025));
   CHECK(c.column("T_se")[1] == doctest::Approx(0.1 / std::sqrt(2.0)));
   CHECK(warnings.empty());
@@ -48,4 +51,210 @@ TEST_CASE("combine: mismatched runs are refused, a shared seed is flagged") {
                         warnings);
   REQUIRE(warnings.size() == 1);
   CHECK(warnings[0].find("not independent") != std::string::npos);
+}
+
+// ------------------------------------------------------------------ the runs' scatter, checked
+//
+// Synthetic runs of one profile T(x) = 1 + x (and q(x) = 2): run r states the error
+// σ_ri = 0.01 (1 + r)(1 + 0.5 sin 7x_i) — unequal between runs and strips — and its values scatter,
+// Gaussian, by k_T σ_ri (and k_q σ_ri) about the truth, independently from strip to strip. Then
+// χ²/k² is a χ² with dof = strips × (runs − 1) degrees of freedom: R² = χ²/dof has mean k² and
+// standard deviation k² √(2/dof), so R = k ± k/√(2 dof); the tolerances below are three of these.
+
+namespace {
+std::vector<Table> synthetic_runs(std::size_t runs, std::size_t strips, double k_T, double k_q,
+                                  std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss;
+  std::vector<Table> out;
+  for (std::size_t r = 0; r < runs; ++r) {
+    Table t({"x", "T", "q", "T_se", "q_se"}, "run" + std::to_string(r + 1) + ".csv");
+    for (std::size_t i = 0; i < strips; ++i) {
+      const double x = (double(i) + 0.5) / double(strips);
+      const double se = 0.01 * double(1 + r) * (1 + 0.5 * std::sin(7 * x));
+      t.add_row({x, 1 + x + k_T * se * gauss(rng), 2 + k_q * se * gauss(rng), se, se});
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+double three_sigma_of_R(double k, std::size_t dof) {
+  return 3 * k / std::sqrt(2.0 * double(dof));
+}
+
+// √(Σ σ²)/n, the combined standard error before any scaling
+double unscaled_se(const std::vector<Table>& runs, const std::string& name, std::size_t i) {
+  double sum = 0;
+  for (const auto& run : runs) sum += std::pow(run.column(name + "_se")[i], 2);
+  return std::sqrt(sum) / double(runs.size());
+}
+
+// a copy of t with one entry changed
+Table with_entry(const Table& t, const std::string& name, std::size_t row, double value) {
+  Table out(t.names(), t.source());
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    std::vector<double> values;
+    for (std::size_t c = 0; c < t.columns(); ++c) values.push_back(t.column(c)[i]);
+    if (i == row) values[t.index(name)] = value;
+    out.add_row(values);
+  }
+  return out;
+}
+
+bool has_comment(const Table& t, const std::string& text) {
+  for (const auto& c : t.comments)
+    if (c.find(text) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("combine: with unequal errors, chi2 about the weighted mean has its exact mean, dof") {
+  // 200 independent combinations of 4 runs × 28 strips with right errors (k = 1, dof = 84): the
+  // mean of χ²/dof over them is 1 ± √(2/84)/√200 = 1 ± 0.0109; about the plain mean it would be
+  // (n − 2 + Σσ² Σσ⁻²/n²)/(n − 1) = (2 + 30 × 1.4236/16)/3 = 1.556 here. The limit R² > 1 +
+  // 2√(2/84) is exceeded by chance with probability 0.0304 (scipy.stats.chi2.sf(109.92, 84)): 6.1
+  // ± 2.4 of 200 times (binomial).
+  std::mt19937_64 rng(20261213);
+  const int repetitions = 200;
+  double mean_reduced_chi2 = 0;
+  int significant = 0;
+  for (int m = 0; m < repetitions; ++m) {
+    const auto check = compare::check_scatter(synthetic_runs(4, 28, 1.0, 1.0, rng), "T");
+    REQUIRE(check.dof == 84);
+    mean_reduced_chi2 += check.chi2 / double(check.dof) / repetitions;
+    significant += check.significant();
+  }
+  CHECK(std::abs(mean_reduced_chi2 - 1) < 3 * 0.0109);
+  CHECK(significant <= int(6.1 + 3 * 2.4));
+}
+
+TEST_CASE("combine: right errors are not scaled") {
+  std::mt19937_64 rng(1);
+  const auto runs = synthetic_runs(4, 28, 1.0, 1.0, rng);
+  std::vector<std::string> warnings;
+  const Table c = compare::combine_runs(runs, warnings);
+  const auto check = compare::check_scatter(runs, "T");
+  CHECK(check.dof == 84);
+  CHECK(check.left_out.empty());
+  CHECK(std::abs(check.birge_ratio() - 1) < three_sigma_of_R(1.0, 84));
+  // √(1 + 2√(2/84)) = 1.1439; this seed falls below, as 97% of seeds do
+  CHECK(check.significant_ratio() == doctest::Approx(1.1439).epsilon(1e-4));
+  CHECK_FALSE(check.significant());
+  for (std::size_t i = 0; i < c.rows(); ++i)
+    CHECK(c.column("T_se")[i] == doctest::Approx(unscaled_se(runs, "T", i)).epsilon(1e-14));
+  CHECK(warnings.empty());
+  CHECK(has_comment(c, "T: R = "));
+  CHECK(has_comment(c, "dof = 84"));
+  CHECK(has_comment(c, "T_se not scaled"));
+}
+
+TEST_CASE("combine: errors 1.5 times too small are scaled by R, and the result is honest") {
+  // 4 runs × 100 strips (dof = 300): T scatters 1.5 times its stated errors, q by its errors.
+  // Missing T's excess has probability 2e-13 (scipy.stats.chi2.cdf(300 × 1.1633/2.25, 300)).
+  std::mt19937_64 rng(2);
+  const std::size_t strips = 100, dof = 300;
+  const auto runs = synthetic_runs(4, strips, 1.5, 1.0, rng);
+  std::vector<std::string> warnings;
+  const Table c = compare::combine_runs(runs, warnings);
+  const auto T = compare::check_scatter(runs, "T");
+  CHECK(T.dof == dof);
+  CHECK(std::abs(T.birge_ratio() - 1.5) < three_sigma_of_R(1.5, dof));
+  REQUIRE(T.significant());
+  for (std::size_t i = 0; i < strips; ++i) {
+    CHECK(c.column("T_se")[i] ==
+          doctest::Approx(T.birge_ratio() * unscaled_se(runs, "T", i)).epsilon(1e-14));
+  }
+  CHECK_FALSE(compare::check_scatter(runs, "q").significant());
+  CHECK(c.column("q_se")[0] == doctest::Approx(unscaled_se(runs, "q", 0)).epsilon(1e-14));
+  REQUIRE(warnings.size() == 1);  // T's scaling; no md comments here, so no system checks
+  CHECK(warnings[0].find("T: the runs scatter") != std::string::npos);
+  CHECK(has_comment(c, "T_se multiplied by"));
+  CHECK(has_comment(c, "q_se not scaled"));
+  // The scaled errors describe the combined mean's real error: Σ ((T̄ − T_true)/T_se)²/strips is a
+  // χ²_100/100 (1 ± 3√(2/100)) times (k/R)² (1 ± 2 × 3/√600); before scaling it is 2.25 times that
+  double chi2_of_mean = 0;
+  for (std::size_t i = 0; i < strips; ++i) {
+    const double x = c.column("x")[i];
+    chi2_of_mean += std::pow((c.column("T")[i] - (1 + x)) / c.column("T_se")[i], 2) / strips;
+  }
+  CHECK(std::abs(chi2_of_mean - 1) < 3 * std::sqrt(2.0 / strips) + 6 / std::sqrt(600.0));
+}
+
+TEST_CASE("combine: two runs: chi2 is the sum of (x1 - x2)^2/(se1^2 + se2^2) over the strips") {
+  // by hand: (0.3²/0.05 = 1.8) + 0 + (0.4²/0.1 = 1.6) = 3.4 for 3 dof, R = √(3.4/3) = 1.0646, below
+  // the limit √(1 + 2√(2/3)) = 1.6227
+  Table a({"x", "T", "T_se"}, "a.csv"), b({"x", "T", "T_se"}, "b.csv");
+  a.add_row({0.1, 1.0, 0.1});
+  a.add_row({0.2, 2.0, 0.2});
+  a.add_row({0.3, 3.0, 0.1});
+  b.add_row({0.1, 1.3, 0.2});
+  b.add_row({0.2, 2.0, 0.2});
+  b.add_row({0.3, 2.6, 0.3});
+  const auto check = compare::check_scatter({a, b}, "T");
+  CHECK(check.chi2 == doctest::Approx(3.4).epsilon(1e-12));
+  CHECK(check.dof == 3);
+  CHECK(check.birge_ratio() == doctest::Approx(std::sqrt(3.4 / 3)).epsilon(1e-12));
+  CHECK(check.significant_ratio() == doctest::Approx(1.6227).epsilon(1e-4));
+  CHECK_FALSE(check.significant());
+
+  // and on 2 runs × 200 strips (dof = 200): right errors give R = 1 ± 0.15; errors 1.5 times too
+  // small give R = 1.5 ± 0.225, beyond the limit √1.2 = 1.0954 (missed with probability 8e-9)
+  std::mt19937_64 rng(3);
+  const auto right = synthetic_runs(2, 200, 1.0, 1.0, rng);
+  CHECK(std::abs(compare::check_scatter(right, "T").birge_ratio() - 1) <
+        three_sigma_of_R(1.0, 200));
+  const auto small = synthetic_runs(2, 200, 1.5, 1.0, rng);
+  const auto check_small = compare::check_scatter(small, "T");
+  CHECK(std::abs(check_small.birge_ratio() - 1.5) < three_sigma_of_R(1.5, 200));
+  CHECK(check_small.significant());
+  std::vector<std::string> warnings;
+  const Table c = compare::combine_runs(small, warnings);
+  CHECK(c.column("T_se")[0] ==
+        doctest::Approx(check_small.birge_ratio() * unscaled_se(small, "T", 0)).epsilon(1e-14));
+}
+
+TEST_CASE("combine: zero standard errors are left out of the check, never a NaN") {
+  std::mt19937_64 rng(4);
+  auto runs = synthetic_runs(4, 28, 1.0, 1.0, rng);
+  // γ at e = 1: zero in every strip, with a zero error
+  for (auto& run : runs) run.add_column("gamma", std::vector<double>(28, 0.0));
+  for (auto& run : runs) run.add_column("gamma_se", std::vector<double>(28, 0.0));
+  // T: a zero error in one run at strip 5, where the runs differ; q: at strip 9, where they agree
+  runs[1] = with_entry(runs[1], "T_se", 5, 0.0);
+  runs[1] = with_entry(runs[1], "q_se", 9, 0.0);
+  for (auto& run : runs) run = with_entry(run, "q", 9, 2.0);
+
+  const auto gamma = compare::check_scatter(runs, "gamma");
+  CHECK(gamma.dof == 0);
+  CHECK(gamma.left_out.size() == 28);
+  CHECK(gamma.birge_ratio() == 0.0);
+  CHECK_FALSE(gamma.significant());
+  const auto T = compare::check_scatter(runs, "T");
+  CHECK(T.left_out == std::vector<std::size_t>{5});
+  CHECK(T.dof == 27 * 3);
+  CHECK(std::isfinite(T.birge_ratio()));
+  CHECK(compare::check_scatter(runs, "q").left_out == std::vector<std::size_t>{9});
+
+  std::vector<std::string> warnings;
+  const Table c = compare::combine_runs(runs, warnings);
+  for (const char* name : {"T_se", "q_se", "gamma_se"})
+    for (double v : c.column(name)) CHECK(std::isfinite(v));
+  CHECK(c.column("gamma_se") == std::vector<double>(28, 0.0));
+  CHECK(has_comment(c, "gamma: scatter not checked"));
+  CHECK(has_comment(c, "1 of 28 strips left out: a zero T_se in some run"));
+  REQUIRE(warnings.size() == 1);  // T at strip 5 only: q agrees where its error is zero
+  CHECK(warnings[0].find("T_se is zero in some run at x = ") != std::string::npos);
+}
+
+TEST_CASE("combine: a user's own table: any NAME with NAME_se is checked") {
+  // columns y, y_se and an error column without its quantity (z_se): y is checked, z_se combined
+  Table a({"x", "y", "y_se", "z_se"}, "mine-1.csv"), b({"x", "y", "y_se", "z_se"}, "mine-2.csv");
+  a.add_row({0, 1.0, 0.1, 0.3});
+  b.add_row({0, 1.1, 0.1, 0.4});
+  std::vector<std::string> warnings;
+  const Table c = compare::combine_runs({a, b}, warnings);
+  CHECK(has_comment(c, "y: R = 0.707 (chi2 = 0.5, dof = 1"));  // 0.1²/0.02 = 0.5
+  CHECK_FALSE(has_comment(c, "z: "));
+  CHECK(c.column("z_se")[0] == doctest::Approx(0.25));  // √(0.3² + 0.4²)/2
+  CHECK(warnings.empty());
 }
