@@ -398,7 +398,9 @@ def report(results, path, quick):
     L.append("Data-collection time on one core, from the fits of the MD standard errors below "
              "(se = a·t^p) at the paper's L/d = 35 between walls 1:2 at e = 1; add the equilibration "
              "(a few thousand collisions per particle). With N cores, N independent runs (different "
-             "seeds) each 1/N as long give the same standard errors when averaged with `knudsen combine`. "
+             "seeds) each 1/N as long give the same standard errors when averaged with `knudsen combine`, "
+             "as long as each run's own errors are right; where they are too small (T on short runs), "
+             "combine scales them up to the runs' scatter (docs/md.md). "
              "The layer-edge and interior-error uncertainties are propagated from the profiles' "
              "reported standard errors, which section 3 tests against the scatter of independent "
              "seeds (T's are too small on short runs, q's too large).")
