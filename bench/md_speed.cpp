@@ -3,8 +3,17 @@
 // the bare elastic periodic box; the engine's memory per particle; and the cost per collision from
 // N = 10³ to 10⁶. Prints markdown tables (docs/md.md shows them).
 //
-//   knudsen_md_speed [--repeats R] [--collisions C] [--scaling] [--quick] [--only NAME]
+//   knudsen_md_speed [--repeats R] [--collisions C] [--quick] [--only NAME] [--cell-size W]
+//                    [--scaling [--numbering LIST] [--sizes LIST] [--window P]]
 //   knudsen_md_speed --rss NAME    (one system alone, for the process's peak resident memory)
+//
+// --numbering (with --scaling) times each system under several numberings of its particles, in
+// interleaved rounds: `lattice` (the initial lattice's order, loosened only by the short
+// relaxation: neighbours in space are near in memory), `mixed` (a random permutation: what a long
+// run's diffusion does to the lattice order) and `sorted` (by cell: EngineState::cell_order).
+// Default: lattice. --sizes: the particle numbers (default 1e3,1e4,1e5,1e6).
+// --window P: time P collisions per particle each time (default: half of --collisions, at least
+// N pair collisions); --window 128 spans a whole interval between two time-origin resets.
 
 #include <sys/resource.h>
 
@@ -77,6 +86,72 @@ double time_collisions(Run& run, std::uint64_t collisions) {
   return static_cast<double>(collisions) / seconds;
 }
 
+// Particle numberings for --scaling --numbering. `original[c]` is the lattice index of the
+// particle now numbered c.
+enum class Numbering { lattice, mixed, sorted };
+
+struct Labels {
+  std::vector<std::int32_t> original;
+  std::vector<std::int32_t> mixed;  // a fixed random permutation of the lattice indices
+};
+
+Labels make_labels(std::size_t n) {
+  Labels labels;
+  labels.original.resize(n);
+  for (std::size_t k = 0; k < n; ++k) labels.original[k] = static_cast<std::int32_t>(k);
+  labels.mixed = labels.original;
+  std::uint64_t x = 0x9e3779b97f4a7c15U;  // splitmix64, so that every platform mixes alike
+  for (std::size_t k = n; k > 1; --k) {
+    x += 0x9e3779b97f4a7c15U;
+    std::uint64_t z = x;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9U;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebU;
+    z ^= z >> 31;
+    std::swap(labels.mixed[k - 1], labels.mixed[z % k]);
+  }
+  return labels;
+}
+
+// Renumbers the run's particles to `numbering` (not timed).
+void renumber(Run& run, Labels& labels, Numbering numbering) {
+  Engine& engine = run.engine();
+  const std::size_t n = labels.original.size();
+  std::vector<std::int32_t> order(n);
+  if (numbering == Numbering::sorted) {
+    order = engine.state().cell_order();
+  } else {
+    std::vector<std::int32_t> where(n);  // current number of each lattice index
+    for (std::size_t c = 0; c < n; ++c)
+      where[static_cast<std::size_t>(labels.original[c])] = static_cast<std::int32_t>(c);
+    bool same = true;
+    for (std::size_t k = 0; k < n; ++k) {  // number k goes to lattice index mixed[k], or k
+      order[k] =
+          where[numbering == Numbering::mixed ? static_cast<std::size_t>(labels.mixed[k]) : k];
+      same = same && order[k] == static_cast<std::int32_t>(k);
+    }
+    if (same) return;
+  }
+  std::vector<std::int32_t> original(n);
+  for (std::size_t k = 0; k < n; ++k)
+    original[k] = labels.original[static_cast<std::size_t>(order[k])];
+  labels.original.swap(original);
+  engine.renumber(order);
+}
+
+const char* numbering_name(Numbering n) {
+  return n == Numbering::lattice ? "lattice" : n == Numbering::mixed ? "mixed" : "sorted";
+}
+
+std::vector<std::string> split(const std::string& list) {  // at commas
+  std::vector<std::string> items;
+  for (std::size_t at = 0; at <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    items.push_back(list.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return items;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -90,6 +165,9 @@ int main(int argc, char** argv) {
   std::uint64_t collisions = 4000000;
   bool scaling = false;
   std::string rss, only;
+  std::vector<Numbering> numberings{Numbering::lattice};
+  std::vector<double> sizes{1e3, 1e4, 1e5, 1e6};
+  double window = 0.0;  // --window: collisions per particle per timing in --scaling
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];
     if (arg == "--repeats" && k + 1 < argc)
@@ -107,10 +185,29 @@ int main(int argc, char** argv) {
       only = argv[++k];
     else if (arg == "--cell-size" && k + 1 < argc)
       cell_size = std::atof(argv[++k]);
-    else {
+    else if (arg == "--numbering" && k + 1 < argc) {
+      numberings.clear();
+      for (const std::string& name : split(argv[++k])) {
+        if (name == "lattice")
+          numberings.push_back(Numbering::lattice);
+        else if (name == "mixed")
+          numberings.push_back(Numbering::mixed);
+        else if (name == "sorted")
+          numberings.push_back(Numbering::sorted);
+        else {
+          std::fprintf(stderr, "--numbering: lattice, mixed or sorted, not '%s'\n", name.c_str());
+          return 2;
+        }
+      }
+    } else if (arg == "--window" && k + 1 < argc) {
+      window = std::atof(argv[++k]);
+    } else if (arg == "--sizes" && k + 1 < argc) {
+      sizes.clear();
+      for (const std::string& size : split(argv[++k])) sizes.push_back(std::atof(size.c_str()));
+    } else {
       std::fprintf(stderr,
-                   "usage: %s [--repeats R] [--collisions C] [--scaling] [--quick] [--rss NAME] "
-                   "[--only NAME]\n",
+                   "usage: %s [--repeats R] [--collisions C] [--quick] [--rss NAME] [--only NAME] "
+                   "[--cell-size W] [--scaling [--numbering LIST] [--sizes LIST] [--window P]]\n",
                    argv[0]);
       return 2;
     }
@@ -172,30 +269,41 @@ int main(int argc, char** argv) {
   }
 
   std::fflush(stdout);
+  // pair collisions per timing in --scaling: half of --collisions but at least N, or --window
+  const auto window_pairs = [&](std::size_t N) {
+    if (window > 0.0) return static_cast<std::uint64_t>(window * static_cast<double>(N) / 2.0);
+    return std::max<std::uint64_t>(collisions / 2, static_cast<std::uint64_t>(N));
+  };
   if (scaling) {  // cost per collision against N, ν = 0.05 and 0.15, walls and measurements on
-    std::printf(
-        "\n| N (nu 0.05) | ns per collision | N (nu 0.15) | ns per collision "
-        "|\n|---|---|---|---|\n");
-    for (double N : {1e3, 1e4, 1e5, 1e6}) {
-      std::string cells[2];
-      std::size_t sizes[2];
-      int k = 0;
+    std::string header = "\n|", rule = "|";
+    for (const char* nu : {"0.05", "0.15"}) {
+      header += fmt::format(" N (nu {}) |", nu);
+      rule += "---|";
+      for (Numbering n : numberings) {
+        header += fmt::format(" ns per collision, {} |", numbering_name(n));
+        rule += "---|";
+      }
+    }
+    std::printf("%s\n%s\n", header.c_str(), rule.c_str());
+    for (double N : sizes) {
+      std::string row = "|";
       for (double nu : {0.05, 0.15}) {
         const double L = std::cbrt(N * (3.14159265358979 / 6.0) / nu);
         const System s{"scaling", L, nu, 1.0, true, true};
         Run run(parse_scene(scene_text(s), "scaling"));
         time_collisions(run, static_cast<std::uint64_t>(5.0 * static_cast<double>(run.scene().N)));
-        std::vector<double> rates;
-        for (int r = 0; r < 3; ++r)
-          rates.push_back(time_collisions(
-              run,
-              std::max<std::uint64_t>(collisions / 2, static_cast<std::uint64_t>(run.scene().N))));
-        cells[k] = fmt::format("{:.0f}", 1e9 / median(rates));
-        sizes[k] = run.scene().N;
-        ++k;
+        Labels labels = make_labels(run.scene().N);
+        std::vector<std::vector<double>> rates(numberings.size());
+        for (int r = 0; r < 3; ++r) {
+          for (std::size_t v = 0; v < numberings.size(); ++v) {
+            renumber(run, labels, numberings[v]);
+            rates[v].push_back(time_collisions(run, window_pairs(run.scene().N)));
+          }
+        }
+        row += fmt::format(" {} |", run.scene().N);
+        for (const auto& r : rates) row += fmt::format(" {:.0f} |", 1e9 / median(r));
       }
-      std::printf("| %zu | %s | %zu | %s |\n", sizes[0], cells[0].c_str(), sizes[1],
-                  cells[1].c_str());
+      std::printf("%s\n", row.c_str());
       std::fflush(stdout);
     }
   }

@@ -46,6 +46,7 @@ class EngineImpl final : public Engine {
   }
   void rebuild_calendar() override { loop_->rebuild_calendar(); }
   void reset_time_origin() override { loop_->reset_time_origin(); }
+  void renumber(const std::vector<std::int32_t>& order) override { loop_->renumber(order); }
   void predict_all() override { loop_->predict_all(); }
 
  private:

@@ -74,6 +74,11 @@ void Measurements::shift_time(double t0) {
   for (double& t : segment_t_) t -= t0;
 }
 
+void Measurements::renumber(const std::vector<std::int32_t>& order) {
+  permute(segment_x_, order);
+  permute(segment_t_, order);
+}
+
 // ---- hooks
 
 void Measurements::on_pair_collision(const EngineState& state, const PairCollision& c) {

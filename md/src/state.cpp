@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace knudsen::md {
 
@@ -60,6 +61,45 @@ Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_
     }
   }
   return g;
+}
+
+void EngineState::renumber(const std::vector<std::int32_t>& order) {
+  const std::size_t n = size();
+  std::vector<std::int32_t> renamed(n, -1);  // the new index of each old one
+  bool permutation = order.size() == n;
+  for (std::size_t k = 0; permutation && k < n; ++k) {
+    const auto old = static_cast<std::size_t>(order[k]);
+    permutation = order[k] >= 0 && old < n && renamed[old] < 0;
+    if (permutation) renamed[old] = static_cast<std::int32_t>(k);
+  }
+  if (!permutation) {
+    throw std::invalid_argument("EngineState::renumber: not a permutation of the particles");
+  }
+  const auto moved = [&](std::int32_t i) {
+    return i < 0 ? i : renamed[static_cast<std::size_t>(i)];
+  };
+  permute(particles, order);  // (one array at a time: a copy of one array is the peak memory)
+  permute(schedule, order);
+  for (Schedule& next : schedule) next.partner = moved(next.partner);
+  if (!last_collision.empty()) permute(last_collision, order);
+  for (std::int32_t& head : cell_head) head = moved(head);
+  LargeArray<std::int32_t> next_in_cell(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    next_in_cell[k] = moved(cell_next[static_cast<std::size_t>(order[k])]);
+  }
+  cell_next.swap(next_in_cell);
+}
+
+std::vector<std::int32_t> EngineState::cell_order() const {
+  const std::size_t n = size();
+  std::vector<std::uint64_t> keys(n);  // cell, then index: a total order, so the sort is unique
+  for (std::size_t i = 0; i < n; ++i) {
+    keys[i] = static_cast<std::uint64_t>(static_cast<std::uint32_t>(particles[i].cell)) << 32 | i;
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::int32_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::int32_t>(keys[k] & 0xffffffffU);
+  return order;
 }
 
 double EngineState::kinetic_energy() const {

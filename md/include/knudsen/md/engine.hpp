@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "knudsen/md/measurements.hpp"
 #include "knudsen/md/scene.hpp"
@@ -33,6 +34,11 @@ class Engine {
   // Shifts every stored time so that now becomes 0 (done automatically every 128 collisions per
   // particle; exposed for tests).
   virtual void reset_time_origin() = 0;
+  // Renumbers the particles: the one now at k is the one that was at order[k]. Changes the memory
+  // layout, not the physical state; the run then differs from the original only in last bits,
+  // where two events tie exactly and the calendar breaks the tie by index (tests/md/
+  // test_renumber.cpp says why). Exposed for tests and for the speed benchmark's mixed numbering.
+  virtual void renumber(const std::vector<std::int32_t>& order) = 0;
 
   EngineState& state() { return state_; }
   const EngineState& state() const { return state_; }

@@ -95,6 +95,13 @@ class EventLoop {
 
   std::uint64_t origin_reset_interval() const { return 128 * s_.size(); }
 
+  // Renumbers the particles (EngineState::renumber) and the observer's arrays alike.
+  void renumber(const std::vector<std::int32_t>& order) {
+    s_.renumber(order);
+    if constexpr (Observer::active) observer_.renumber(order);
+    rebuild_calendar();
+  }
+
  private:
   static double event_time(const Schedule& next) {
     return std::min(next.collision_time, next.crossing_time);

@@ -6,6 +6,7 @@
 // differs from std::vector.
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -52,5 +53,13 @@ struct LargeArrayAllocator {
 
 template <class T>
 using LargeArray = std::vector<T, LargeArrayAllocator<T>>;
+
+// Reorders `a` so that element k is the one that was at order[k] (order: a permutation).
+template <class T>
+void permute(LargeArray<T>& a, const std::vector<std::int32_t>& order) {
+  LargeArray<T> moved(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) moved[k] = a[static_cast<std::size_t>(order[k])];
+  a.swap(moved);
+}
 
 }  // namespace knudsen::md

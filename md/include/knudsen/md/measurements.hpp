@@ -87,6 +87,8 @@ class Measurements {
   void on_wall_hit(const EngineState& state, std::int32_t i, int side, const Vec3& before,
                    double t);
   void shift_time(double t0);
+  // The particles were renumbered: the one now at k was at order[k] (EngineState::renumber).
+  void renumber(const std::vector<std::int32_t>& order);
 
   // ---- called by the run at milestones (pair-collision counts), with the state at the event
   void start(const EngineState& state);  // at the start of a run: the running sums

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "knudsen/md/pair_collision.hpp"
 #include "knudsen/md/state.hpp"
@@ -64,6 +65,7 @@ struct NoObserver {
   static constexpr bool active = false;
   void on_pair_collision(const EngineState&, const PairCollision&) {}
   void on_wall_hit(const EngineState&, std::int32_t, int, const Vec3&, double) {}
+  void renumber(const std::vector<std::int32_t>&) {}
 };
 
 }  // namespace knudsen::md

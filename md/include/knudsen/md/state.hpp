@@ -160,6 +160,14 @@ struct EngineState {
     const Particle& p = particles[i];
     return p.position + (t - p.time) * p.velocity;
   }
+  // Renumbers the particles: the one now at k is the one that was at order[k] (order is a
+  // permutation of 0 … N−1). Moves every per-particle array of the state and maps the partners and
+  // the cell lists through it (each cell's list keeps its order), so that the dynamics is the same
+  // up to the calendar's tie-break by index. The caller rebuilds the calendar and moves the
+  // observer's per-particle arrays the same way (EventLoop::renumber does both).
+  void renumber(const std::vector<std::int32_t>& order);
+  // The particles in the order of their cells (x-major linear index; within a cell, by index).
+  std::vector<std::int32_t> cell_order() const;
   // Σ ½ m v², summed exactly now.
   double kinetic_energy() const;
   // Bytes held by the state's arrays (particles, schedules, cells, calendar).
