@@ -16,3 +16,7 @@ target_link_libraries(bench_bvp PRIVATE knudsen::conduction benchmark::benchmark
 # (bench/compare_scipy.py) solves exactly the equations knudsen solves, with the same closures.
 add_library(knudsen_conduction_capi SHARED conduction_capi.cpp)
 target_link_libraries(knudsen_conduction_capi PRIVATE knudsen::conduction knudsen_warnings)
+
+# One conduction solve repeated, for callgrind profiles of where a small solve's time goes.
+add_executable(bvp_repeat bvp_repeat.cpp)
+target_link_libraries(bvp_repeat PRIVATE knudsen::conduction knudsen_warnings)
