@@ -20,6 +20,7 @@ knudsen_add_library(md
     src/wall_law.cpp
     src/thermal_wall.cpp
     src/specular_wall.cpp
+    src/sawtooth_wall.cpp
   DEPENDS knudsen::common
   PRIVATE_DEPENDS fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::HDF5)
 # The event loop's helpers are inline functions: keep them out of the dynamic symbol table so that

@@ -12,10 +12,10 @@ namespace knudsen::md {
 
 namespace {
 
-template <class Boundary, class Dissipation, class Observer>
+template <class Boundary, class Dissipation, class Observer, class Motion>
 class EngineImpl final : public Engine {
  public:
-  EngineImpl(const Scene& scene, Boundary boundary, Dissipation dissipation) {
+  EngineImpl(const Scene& scene, Boundary boundary, Dissipation dissipation, Motion motion) {
     state_.geometry = make_geometry(scene.box, scene.walls, scene.cell_size, scene.nu_bar);
     const std::size_t N = scene.N;
     state_.particles.resize(N);
@@ -28,7 +28,9 @@ class EngineImpl final : public Engine {
       state_.last_collision.assign(N, -std::numeric_limits<double>::infinity());
     }
     state_.random.reseed(scene.seed);
-    features_ = {Boundary::has_walls, Dissipation::dissipative, Observer::active};
+    if constexpr (Motion::accelerated) state_.gravity = motion.g;
+    features_ = {Boundary::has_walls, Dissipation::dissipative, Observer::active,
+                 Motion::accelerated};
     Observer* observer = nullptr;
     if constexpr (Observer::active) {
       measurements_ = std::make_unique<Measurements>(scene, state_.geometry, N);
@@ -36,8 +38,8 @@ class EngineImpl final : public Engine {
     } else {
       observer = &none_;
     }
-    loop_ = std::make_unique<EventLoop<Boundary, Dissipation, Observer>>(
-        state_, std::move(boundary), dissipation, *observer);
+    loop_ = std::make_unique<EventLoop<Boundary, Dissipation, Observer, Motion>>(
+        state_, std::move(boundary), dissipation, *observer, motion);
     state_.next_origin_reset = loop_->origin_reset_interval();
   }
 
@@ -51,34 +53,35 @@ class EngineImpl final : public Engine {
 
  private:
   NoObserver none_;
-  std::unique_ptr<EventLoop<Boundary, Dissipation, Observer>> loop_;
+  std::unique_ptr<EventLoop<Boundary, Dissipation, Observer, Motion>> loop_;
 };
 
-template <class Boundary, class Dissipation>
+template <class Boundary, class Dissipation, class Motion>
 std::unique_ptr<Engine> with_observer(const Scene& scene, bool observed, Boundary boundary,
-                                      Dissipation dissipation) {
+                                      Dissipation dissipation, Motion motion) {
   if (observed) {
-    return std::make_unique<EngineImpl<Boundary, Dissipation, Measurements>>(
-        scene, std::move(boundary), dissipation);
+    return std::make_unique<EngineImpl<Boundary, Dissipation, Measurements, Motion>>(
+        scene, std::move(boundary), dissipation, motion);
   }
-  return std::make_unique<EngineImpl<Boundary, Dissipation, NoObserver>>(scene, std::move(boundary),
-                                                                         dissipation);
+  return std::make_unique<EngineImpl<Boundary, Dissipation, NoObserver, Motion>>(
+      scene, std::move(boundary), dissipation, motion);
 }
 
-template <class Boundary>
+template <class Boundary, class Motion>
 std::unique_ptr<Engine> with_dissipation(const Scene& scene, const EngineFeatures& features,
-                                         Boundary boundary) {
+                                         Boundary boundary, Motion motion) {
   if (features.dissipative) {
     return with_observer(scene, features.observed, std::move(boundary),
-                         InelasticTC{scene.restitution, scene.collapse_time});
+                         InelasticTC{scene.restitution, scene.collapse_time}, motion);
   }
-  return with_observer(scene, features.observed, std::move(boundary), Elastic{});
+  return with_observer(scene, features.observed, std::move(boundary), Elastic{}, motion);
 }
 
 }  // namespace
 
 EngineFeatures features_for(const Scene& scene) {
-  return {scene.walls, scene.restitution < 1.0, scene.quantities.any() || scene.series_every > 0.0};
+  return {scene.walls, scene.restitution < 1.0, scene.quantities.any() || scene.series_every > 0.0,
+          scene.gravity != 0.0};
 }
 
 std::size_t Engine::memory_bytes() const {
@@ -90,9 +93,13 @@ std::unique_ptr<Engine> make_engine_unstarted(const Scene& scene) {
   if (features.walls) {
     WallBoundary walls{make_wall_law(scene.x_low, scene.temperature_unit),
                        make_wall_law(scene.x_high, scene.temperature_unit)};
-    return with_dissipation(scene, features, std::move(walls));
+    // Gravity only with walls (the scene checks it): 12 compiled loops, not 16.
+    if (features.gravity) {
+      return with_dissipation(scene, features, std::move(walls), UniformGravity{scene.gravity});
+    }
+    return with_dissipation(scene, features, std::move(walls), FreeFlight{});
   }
-  return with_dissipation(scene, features, PeriodicBoundary{});
+  return with_dissipation(scene, features, PeriodicBoundary{}, FreeFlight{});
 }
 
 std::unique_ptr<Engine> make_engine(const Scene& scene) {

@@ -1,6 +1,7 @@
 #include "knudsen/md/measurements.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -39,6 +40,7 @@ Measurements::Measurements(const Scene& scene, const Geometry& geometry, std::si
       inverse_strip_width_(scene.strips / geometry.box.x),
       box_x_(geometry.box.x),
       walls_(geometry.walls),
+      gravity_(scene.gravity),
       N_(particle_count) {
   current_.reset(strips_);
   if (quantities_.segments()) {
@@ -50,11 +52,30 @@ Measurements::Measurements(const Scene& scene, const Geometry& geometry, std::si
 // ---- running global sums
 
 void Measurements::integrate_to(double t) {
+  if (gravity_ != 0.0) [[unlikely]] {
+    integrate_under_gravity_to(t);
+    return;
+  }
   const double dt = t - last_change_;
   totals_.duration += dt;
   totals_.kinetic_energy_time += kinetic_energy_ * dt;
   totals_.x_sum_time += (x_sum_ + 0.5 * momentum_x_ * dt) * dt;
   x_sum_ += momentum_x_ * dt;
+  last_change_ = t;
+}
+
+// Under gravity g along x, between events Σ v_x = P + N g τ, so K = K₀ + g P τ + ½ N g² τ² and
+// Σ x = X₀ + P τ + ½ N g τ²; their time integrals are exact cubics.
+void Measurements::integrate_under_gravity_to(double t) {
+  const double dt = t - last_change_;
+  const double g = gravity_, n = static_cast<double>(N_);
+  totals_.duration += dt;
+  totals_.kinetic_energy_time +=
+      (kinetic_energy_ + (0.5 * g * momentum_x_ + g * g * n * dt / 6.0) * dt) * dt;
+  totals_.x_sum_time += (x_sum_ + (0.5 * momentum_x_ + g * n * dt / 6.0) * dt) * dt;
+  x_sum_ += (momentum_x_ + 0.5 * g * n * dt) * dt;
+  kinetic_energy_ += (g * momentum_x_ + 0.5 * g * g * n * dt) * dt;
+  momentum_x_ += g * n * dt;
   last_change_ = t;
 }
 
@@ -64,7 +85,7 @@ void Measurements::start(const EngineState& state) {
   momentum_x_ = 0.0;
   for (std::size_t i = 0; i < state.size(); ++i) {
     x_sum_ += state.position_at(i, state.now).x;
-    momentum_x_ += state.particles[i].velocity.x;
+    momentum_x_ += state.velocity_at(i, state.now).x;
   }
   last_change_ = state.now;
 }
@@ -117,10 +138,20 @@ void Measurements::on_wall_hit(const EngineState& state, std::int32_t i, int sid
   if (collecting_ && quantities_.segments()) end_segment(state, i, before, t);
 }
 
-void Measurements::end_segment(const EngineState& state, std::int32_t i, const Vec3& velocity,
-                               double t) {
+KNUDSEN_HOT_INLINE void Measurements::add_path(StripSums& sums, double x0, const Vec3& end_velocity,
+                                               double duration) const {
+  if (gravity_ != 0.0) [[unlikely]] {
+    add_arc(sums, x0, end_velocity.x - gravity_ * duration,
+            end_velocity.y * end_velocity.y + end_velocity.z * end_velocity.z, duration);
+  } else {
+    add_segment(sums, x0, end_velocity.x, norm2(end_velocity), duration);
+  }
+}
+
+KNUDSEN_HOT_INLINE void Measurements::end_segment(const EngineState& state, std::int32_t i,
+                                                  const Vec3& velocity, double t) {
   const auto k = static_cast<std::size_t>(i);
-  add_segment(current_, segment_x_[k], velocity.x, norm2(velocity), t - segment_t_[k]);
+  add_path(current_, segment_x_[k], velocity, t - segment_t_[k]);
   segment_x_[k] = state.particles[k].position.x;  // the particle is at time t
   segment_t_[k] = t;
 }
@@ -239,6 +270,129 @@ void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
   }
 }
 
+// A parabolic path x(τ) = x0 + vx0 τ + ½ g τ², with the tangential speed squared vt2 constant.
+// It is split where it turns (vx = 0) and, on each monotone piece, at the times its centre
+// passes a strip face or comes within r of one (where the sphere–slab volume has a kink); each
+// sub-interval is integrated in time by 4-point Gauss–Legendre, which is exact there: the
+// integrands are polynomials in τ of degree ≤ 6 (a cap volume is a cubic in x, x is quadratic
+// in τ; C² is quadratic and ½ C² C_x cubic).
+void Measurements::add_arc(StripSums& sums, double x0, double vx0, double vt2,
+                           double duration) const {
+  if (!(duration > 0.0)) return;
+  const double g = gravity_;
+  const double turn = -vx0 / g;
+  if (turn > 0.0 && turn < duration) {
+    add_monotone_arc(sums, x0, vx0, vt2, turn);
+    add_monotone_arc(sums, x0 + 0.5 * vx0 * turn, 0.0, vt2, duration - turn);
+  } else {
+    add_monotone_arc(sums, x0, vx0, vt2, duration);
+  }
+}
+
+void Measurements::add_monotone_arc(StripSums& sums, double x0, double vx0, double vt2,
+                                    double duration) const {
+  const double g = gravity_;
+  const double w = strip_width_;
+  constexpr double r = sphere_radius;
+  const int S = strips_;
+  const double x1 = x0 + (vx0 + 0.5 * g * duration) * duration;
+  const double lo = std::min(x0, x1), hi = std::max(x0, x1);
+  const bool rising = vx0 > 0.0 || (vx0 == 0.0 && g > 0.0);
+  // The time at which the centre is at x on this piece: the root of ½ g τ² + vx0 τ − Δ = 0 with
+  // the sign of the motion, in the form that does not cancel (as UniformGravity::face_delay).
+  auto time_at = [&](double x) {
+    const double delta = x - x0;
+    const double root = std::sqrt(std::max(vx0 * vx0 + 2.0 * g * delta, 0.0));
+    const double denominator = vx0 + (rising ? root : -root);
+    const double tau = denominator == 0.0 ? 0.0 : 2.0 * delta / denominator;
+    return std::clamp(tau, 0.0, duration);
+  };
+  // the break points in x: strip faces and the planes r either side of them
+  std::array<double, 64> breaks_buffer;
+  std::vector<double> breaks_heap;
+  std::size_t count = 0;
+  auto add_break = [&](double x) {
+    if (!(x > lo && x < hi)) return;
+    if (count < breaks_buffer.size()) {
+      breaks_buffer[count] = x;
+    } else {
+      if (breaks_heap.empty()) breaks_heap.assign(breaks_buffer.begin(), breaks_buffer.end());
+      breaks_heap.push_back(x);
+    }
+    ++count;
+  };
+  const long first = floor_to_long((lo - r) * inverse_strip_width_);
+  const long last = floor_to_long((hi + r) * inverse_strip_width_) + 1;
+  for (long f = first; f <= last; ++f) {
+    const double face = static_cast<double>(f) * w;
+    add_break(face - r);
+    add_break(face);
+    add_break(face + r);
+  }
+  double* breaks = breaks_heap.empty() ? breaks_buffer.data() : breaks_heap.data();
+  if (w < 2.0 * r) std::sort(breaks, breaks + count);  // (otherwise generated in order)
+  // the k-th break point along the motion, as a time
+  auto break_time = [&](std::size_t k) {
+    if (k >= count) return duration;
+    return time_at(breaks[rising ? k : count - 1 - k]);
+  };
+
+  double* centre_time = sums.field(StripSums::centre_time);
+  double* volume_time = sums.field(StripSums::volume_time);
+  double* v2_time = sums.field(StripSums::v2_time);
+  double* kinetic_flux = sums.field(StripSums::kinetic_flux);
+  const bool T = quantities_.T, q = quantities_.q, nu = quantities_.nu;
+  // 4-point Gauss–Legendre on [0, 1]: nodes ½(1 ± ξ), weights ½ ω
+  constexpr double xi_inner = 0.33998104358485626, xi_outer = 0.86113631159405258;
+  constexpr double w_inner = 0.65214515486254614, w_outer = 0.34785484513745386;
+  constexpr std::array<double, 4> node{0.5 * (1 - xi_outer), 0.5 * (1 - xi_inner),
+                                       0.5 * (1 + xi_inner), 0.5 * (1 + xi_outer)};
+  constexpr std::array<double, 4> weight{0.5 * w_outer, 0.5 * w_inner, 0.5 * w_inner,
+                                         0.5 * w_outer};
+  double tb = 0.0;
+  for (std::size_t k = 0; k <= count; ++k) {
+    const double ta = tb;
+    tb = break_time(k);
+    const double tau = tb - ta;
+    if (!(tau > 0.0)) continue;
+    const double middle = 0.5 * (ta + tb);
+    const double x_middle = x0 + (vx0 + 0.5 * g * middle) * middle;
+    long s = floor_to_long(x_middle * inverse_strip_width_);
+    if (walls_) s = std::clamp(s, 0L, static_cast<long>(S - 1));
+    const int strip = walls_ ? static_cast<int>(s) : static_cast<int>(((s % S) + S) % S);
+    const double lower = static_cast<double>(s) * w, upper = lower + w;
+    const int below = strip > 0 ? strip - 1 : (walls_ ? -1 : S - 1);
+    const int above = strip < S - 1 ? strip + 1 : (walls_ ? -1 : 0);
+    centre_time[strip] += tau;
+    double c2 = 0.0, flux = 0.0, cap_below = 0.0, cap_above = 0.0;
+    for (int m = 0; m < 4; ++m) {
+      const double t = ta + node[m] * tau;
+      const double vx = vx0 + g * t;
+      const double x = x0 + (vx0 + 0.5 * g * t) * t;
+      const double speed2 = vt2 + vx * vx;
+      c2 += weight[m] * speed2;
+      flux += weight[m] * 0.5 * speed2 * vx;  // ½ C² C_x (eq 4)
+      if (nu) {
+        cap_below += weight[m] * cap_volume(std::max(x - lower, 0.0));
+        cap_above += weight[m] * cap_volume(std::max(upper - x, 0.0));
+      }
+    }
+    if (T) v2_time[strip] += c2 * tau;
+    if (q) kinetic_flux[strip] += flux * tau;
+    if (nu) {
+      volume_time[strip] += sphere_volume * tau;
+      if (below >= 0) {
+        volume_time[strip] -= cap_below * tau;
+        volume_time[below] += cap_below * tau;
+      }
+      if (above >= 0) {
+        volume_time[strip] -= cap_above * tau;
+        volume_time[above] += cap_above * tau;
+      }
+    }
+  }
+}
+
 // ---- milestones
 
 void Measurements::begin_collection(const EngineState& state) {
@@ -260,8 +414,7 @@ void Measurements::close_block(const EngineState& state) {
   integrate_to(t);
   if (quantities_.segments()) {
     for (std::size_t i = 0; i < state.size(); ++i) {
-      const Particle& p = state.particles[i];
-      add_segment(current_, segment_x_[i], p.velocity.x, norm2(p.velocity), t - segment_t_[i]);
+      add_path(current_, segment_x_[i], state.velocity_at(i, t), t - segment_t_[i]);
       segment_x_[i] = state.position_at(i, t).x;
       segment_t_[i] = t;
     }
@@ -289,7 +442,7 @@ void Measurements::sample_series(const EngineState& state) {
   momentum_x_ = 0.0;
   double x_sum = 0.0;
   for (std::size_t i = 0; i < state.size(); ++i) {
-    momentum_x_ += state.particles[i].velocity.x;
+    momentum_x_ += state.velocity_at(i, t).x;
     x_sum += state.position_at(i, t).x;
   }
   if (walls_) x_sum_ = x_sum;  // (periodic in x: keep the unwrapped sum)

@@ -198,7 +198,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   // ---- [system]
   const toml::table* system = reader.table("system");
   if (!system) throw InputError(fmt::format("{}: missing table [system]", source));
-  check_keys(*system, "system.", source, {"L_over_d", "nu_bar", "N", "e", "seed", "T"});
+  check_keys(*system, "system.", source, {"L_over_d", "nu_bar", "N", "e", "seed", "T", "gravity"});
   {
     const toml::node* node = system->get("L_over_d");
     if (!node)
@@ -295,6 +295,20 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   scene.temperature_unit =
       scene.walls ? scene.wall_temperature(scene.x_low) : scene.initial_temperature;
   if (!(scene.temperature_unit > 0.0)) scene.temperature_unit = 1.0;
+
+  // Uniform gravity along x. It needs walls to stand on: in a box periodic in x the particles
+  // would fall for ever.
+  scene.gravity = reader.number(system, "system.", "gravity").value_or(0.0);
+  if (!std::isfinite(scene.gravity)) {
+    throw InputError(fmt::format("{}: must be a finite number, got {}",
+                                 reader.at(system, "system.", "gravity"), scene.gravity));
+  }
+  if (scene.gravity != 0.0 && !scene.walls) {
+    throw InputError(fmt::format(
+        "{}: gravity along x needs walls at x = 0 and x = L_x (a [walls] table); the box is "
+        "periodic in x",
+        reader.at(system, "system.", "gravity")));
+  }
 
   // ---- [run]
   const toml::table* run = reader.table("run");

@@ -104,7 +104,11 @@ std::vector<std::int32_t> EngineState::cell_order() const {
 
 double EngineState::kinetic_energy() const {
   double sum = 0.0;
-  for (const Particle& p : particles) sum += norm2(p.velocity);
+  if (gravity == 0.0) {
+    for (const Particle& p : particles) sum += norm2(p.velocity);
+  } else {
+    for (std::size_t i = 0; i < size(); ++i) sum += norm2(velocity_at(i, now));
+  }
   return 0.5 * sum;
 }
 

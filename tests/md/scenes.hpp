@@ -15,6 +15,7 @@ struct SceneText {
   long N = 0;  // if > 0, N instead of nu_bar
   double e = 1.0;
   long seed = 1;
+  double gravity = 0.0;  // [system] gravity, written if non-zero
   bool walls = false;
   double T_low = 1.0, T_high = 2.0;
   double equilibrate = 0.0, collect = 10.0;
@@ -28,6 +29,7 @@ struct SceneText {
     std::string text = fmt::format("[system]\nL_over_d = [{}, {}, {}]\n", Lx, Ly, Lz);
     text += N > 0 ? fmt::format("N = {}\n", N) : fmt::format("nu_bar = {}\n", nu_bar);
     text += fmt::format("e = {}\nseed = {}\n", e, seed);
+    if (gravity != 0.0) text += fmt::format("gravity = {}\n", gravity);
     if (walls) {
       text += fmt::format(
           "[walls]\nx_low = {{ type = \"thermal\", T = {} }}\nx_high = {{ type = \"thermal\", T = "

@@ -56,7 +56,12 @@ void check_same(const RunResults& a, const RunResults& b) {
 }  // namespace
 
 TEST_CASE("resume: checkpoints anywhere give results bit-identical to an uninterrupted run") {
-  const Scene scene = resume_scene().scene();
+  SceneText text = resume_scene();
+  SUBCASE("straight paths") {}
+  SUBCASE("under gravity") {
+    text.gravity = -0.1;
+  }
+  const Scene scene = text.scene();
   Run straight(scene);
   const RunResults expected = run_to_end(straight);
   CHECK(expected.blocks == 16);

@@ -4,6 +4,10 @@
 
 #include <doctest/doctest.h>
 
+#include <string>
+
+#include "knudsen/common/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -62,4 +66,22 @@ TEST_CASE("thermal wall: each component follows eqs 1-3 (Kolmogorov-Smirnov)") {
   CHECK(v.x == 1.5);
   CHECK(v.y == 0.2);
   CHECK(v.z == -0.3);
+  // the sawtooth wall reverses the normal velocity relative to its plate, which moves in at U
+  // (here U = 0.5 sqrt(T_C/m) with the unit T_C = 4: 0.25 in engine units)
+  const auto plate = make_wall_law(WallSpec{"sawtooth", {{"U", 0.5}}, "test"}, 4.0);
+  for (double inward : {+1.0, -1.0}) {
+    const Vec3 in{-inward * 1.5, 0.2, -0.3};
+    const Vec3 out = plate->emit(in, inward, random);
+    CHECK(out.x == inward * (2.0 * 0.25 + 1.5));
+    CHECK(out.y == 0.2);
+    CHECK(out.z == -0.3);
+    // energy gained: 2U (U + |v_n|)
+    CHECK(0.5 * (norm2(out) - norm2(in)) == doctest::Approx(2.0 * 0.25 * (0.25 + 1.5)));
+  }
+  try {
+    (void)make_wall_law(WallSpec{"sawtooth", {{"U", -1.0}}, "scene.toml: walls.x_low"}, 1.0);
+    FAIL("expected an InputError");
+  } catch (const knudsen::InputError& error) {
+    CHECK(std::string(error.what()).find("walls.x_low.U") != std::string::npos);
+  }
 }

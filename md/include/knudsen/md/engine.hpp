@@ -1,7 +1,8 @@
 #pragma once
 // The engine behind one interface: a scene picks the event loop's components once, at set-up —
-// walls or a periodic box, dissipation or none, measurements or none — and each combination is a
-// separately compiled loop. Callers see only run(), the state and the measurements.
+// walls or a periodic box, dissipation or none, measurements or none, gravity or none (with walls)
+// — and each combination is a separately compiled loop. Callers see only run(), the state and the
+// measurements.
 
 #include <cstdint>
 #include <memory>
@@ -18,6 +19,7 @@ struct EngineFeatures {
   bool walls = false;
   bool dissipative = false;
   bool observed = false;  // measurements attached
+  bool gravity = false;   // parabolic paths (walls only)
 };
 EngineFeatures features_for(const Scene& scene);
 

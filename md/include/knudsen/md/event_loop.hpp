@@ -7,7 +7,8 @@
 //   cell crossing    — the particle moves to the next cell and looks only at the newly adjacent
 //                      layer of 9 cells, keeping the collision it had already found;
 //   wall hit         — a crossing out of the grid in x, when there are walls.
-// The components (policies.hpp) decide what else happens; nothing here knows about files.
+// The components (policies.hpp) decide what else happens — including how a particle moves between
+// events — and nothing here knows about files.
 
 #include <algorithm>
 #include <array>
@@ -20,11 +21,16 @@
 
 namespace knudsen::md {
 
-template <class Boundary, class Dissipation, class Observer>
+template <class Boundary, class Dissipation, class Observer, class Motion = FreeFlight>
 class EventLoop {
  public:
-  EventLoop(EngineState& state, Boundary boundary, Dissipation dissipation, Observer& observer)
-      : s_(state), boundary_(std::move(boundary)), dissipation_(dissipation), observer_(observer) {}
+  EventLoop(EngineState& state, Boundary boundary, Dissipation dissipation, Observer& observer,
+            Motion motion = {})
+      : s_(state),
+        boundary_(std::move(boundary)),
+        dissipation_(dissipation),
+        observer_(observer),
+        motion_(motion) {}
 
   // Predicts every particle's next event and fills the calendar (at the start of a run).
   void predict_all() {
@@ -108,9 +114,7 @@ class EventLoop {
   }
 
   void advance(std::int32_t i, double t) {
-    Particle& p = s_.particles[static_cast<std::size_t>(i)];
-    p.position += (t - p.time) * p.velocity;
-    p.time = t;
+    motion_.advance(s_.particles[static_cast<std::size_t>(i)], t);
   }
 
   void reschedule(std::int32_t i) {
@@ -361,8 +365,8 @@ class EventLoop {
       const int cell = around.z.index[o.z] + around.y.index[o.y] + around.x.index[o.x];
       for (std::int32_t j = s_.cell_head[static_cast<std::size_t>(cell)]; j >= 0;
            j = s_.cell_next[static_cast<std::size_t>(j)]) {
-        if (j != i &&
-            sooner_contact(a, s_.particles[static_cast<std::size_t>(j)], offset, now, best)) {
+        if (j != i && motion_.sooner_contact(a, s_.particles[static_cast<std::size_t>(j)], offset,
+                                             now, best)) {
           partner = j;
         }
       }
@@ -376,7 +380,7 @@ class EventLoop {
 
   // When i next crosses a face of its cell along Axis (or touches a wall: the outer faces in x
   // are then the contact planes). Round-off can put a centre a hair beyond a face; the delay is
-  // then 0.
+  // then 0. Under gravity the path in x is a parabola (Motion::face_delay).
   template <int Axis>
   void predict_axis(std::int32_t i) {
     const Particle& p = s_.particles[static_cast<std::size_t>(i)];
@@ -384,6 +388,12 @@ class EventLoop {
     const double v = component<Axis>(p.velocity);
     const double* faces = s_.geometry.faces[Axis].data();
     const auto c = static_cast<std::size_t>(next.cell[Axis]);
+    if constexpr (Axis == 0 && Motion::accelerated) {
+      bool up = false;
+      next.axis_time[0] = p.time + motion_.face_delay(p.position.x, v, faces[c], faces[c + 1], up);
+      next.x_up = up ? 1 : 0;
+      return;
+    }
     double t = never;
     if (v > 0.0) {
       t = p.time + std::max((faces[c + 1] - component<Axis>(p.position)) / v, 0.0);
@@ -400,7 +410,10 @@ class EventLoop {
     if (next.axis_time[1] < next.axis_time[static_cast<std::size_t>(axis)]) axis = 1;
     if (next.axis_time[2] < next.axis_time[static_cast<std::size_t>(axis)]) axis = 2;
     next.crossing_time = next.axis_time[static_cast<std::size_t>(axis)];
-    const bool up = s_.particles[static_cast<std::size_t>(i)].velocity[axis] > 0.0;
+    bool up = s_.particles[static_cast<std::size_t>(i)].velocity[axis] > 0.0;
+    if constexpr (Motion::accelerated) {
+      if (axis == 0) up = next.x_up != 0;
+    }
     next.crossing = static_cast<std::int8_t>(2 * axis + (up ? 1 : 0));
   }
 
@@ -431,6 +444,7 @@ class EventLoop {
   Boundary boundary_;
   Dissipation dissipation_;
   Observer& observer_;
+  Motion motion_;
 };
 
 }  // namespace knudsen::md

@@ -19,6 +19,8 @@
 // A particle's path between two velocity changes is a straight segment: the time its centre spends
 // in each strip, and the time integral of each sphere–slab volume (a cubic in x between kinks, so
 // Simpson's rule is exact), are computed once per segment — O(1) per collision, not per snapshot.
+// Under gravity the path is a parabola in x, integrated exactly by Gauss–Legendre between its
+// kinks (add_arc).
 
 #include <array>
 #include <cstdint>
@@ -109,6 +111,9 @@ class Measurements {
   // The path of a centre from x0 over `duration` at speed squared v2 and x-velocity vx, added to
   // `sums` (exposed for the tests).
   void add_segment(StripSums& sums, double x0, double vx, double v2, double duration) const;
+  // Under gravity (g along x) the path is a parabola: from x0 at x-velocity vx0 with tangential
+  // speed squared vt2 (exposed for the tests).
+  void add_arc(StripSums& sums, double x0, double vx0, double vt2, double duration) const;
 
   // Everything needed to continue a run bit for bit.
   void save(BinaryWriter& out) const;
@@ -118,7 +123,12 @@ class Measurements {
 
  private:
   void integrate_to(double t);
+  void integrate_under_gravity_to(double t);
   void end_segment(const EngineState& state, std::int32_t i, const Vec3& velocity, double t);
+  // A path that started at x0 and ends `duration` later with `end_velocity`: straight or
+  // parabolic.
+  void add_path(StripSums& sums, double x0, const Vec3& end_velocity, double duration) const;
+  void add_monotone_arc(StripSums& sums, double x0, double vx0, double vt2, double duration) const;
   int strip_of(double x) const;
   void share(double* field, int strip_i, int strip_j, double value);
 
@@ -128,6 +138,7 @@ class Measurements {
   double inverse_strip_width_ = 1.0;
   double box_x_ = 1.0;
   bool walls_ = false;
+  double gravity_ = 0.0;  // acceleration along x
   std::size_t N_ = 0;
 
   // running global state

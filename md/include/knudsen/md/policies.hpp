@@ -1,12 +1,15 @@
 #pragma once
 // The event loop's components, chosen when a scene is set up so that a run pays only for what it
 // asks for: the boundary in x (periodic, or walls with a wall law each), the dissipation (none at
-// e = 1; constant e with the TC model otherwise), and the observer (none, or the measurements).
+// e = 1; constant e with the TC model otherwise), the observer (none, or the measurements) and the
+// motion between events (straight, or parabolic under gravity).
 // The loop is a template on these; each combination is compiled separately, so a disabled feature
 // is absent from the instructions, not skipped by a branch.
 //
 // A new effect is a new component with the same members, not an edit of the loop.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -56,6 +59,66 @@ struct InelasticTC {
     last_j = t;
     if (recent) ++state.counters.elastic_by_tc;
     return recent ? 1.0 : e;
+  }
+};
+
+// ---- motion between events
+
+// Straight paths: nothing acts on a particle between events.
+struct FreeFlight {
+  static constexpr bool accelerated = false;
+  KNUDSEN_HOT_INLINE void advance(Particle& p, double t) const {
+    p.position += (t - p.time) * p.velocity;
+    p.time = t;
+  }
+  KNUDSEN_HOT_INLINE bool sooner_contact(const Particle& a, const Particle& b, const Vec3& offset,
+                                         double now, double& best) const {
+    return md::sooner_contact(a, b, offset, now, best);
+  }
+};
+
+// Uniform gravity: acceleration g along x (g < 0 pulls towards the wall at x = 0), so paths are
+// parabolas in x. Pair predictions are unchanged (both partners fall alike; sooner_contact brings
+// the partner to `now`); only crossings and wall contacts in x change, and the x-crossing's
+// direction is decided by the prediction (Schedule::x_up). Used only with walls in x.
+struct UniformGravity {
+  static constexpr bool accelerated = true;
+  double g = 0.0;
+
+  KNUDSEN_HOT_INLINE void advance(Particle& p, double t) const {
+    const double dt = t - p.time;
+    p.position += dt * p.velocity;
+    p.position.x += 0.5 * g * dt * dt;
+    p.velocity.x += g * dt;
+    p.time = t;
+  }
+  KNUDSEN_HOT_INLINE bool sooner_contact(const Particle& a, const Particle& b, const Vec3& offset,
+                                         double now, double& best) const {
+    return md::sooner_contact(a, b, offset, now, g, best);
+  }
+
+  // The delay until a centre at x with x-velocity v reaches the face below (lo) or above (hi)
+  // it, and whether it is then moving up. x(τ) = x + v τ + ½ g τ². The face ahead (in the
+  // direction of v, or of g when v = 0) is reached first unless the particle turns round
+  // before it, which happens when v² + 2 g Δ < 0 (Δ its signed distance); it then reaches the
+  // face behind on the way back. Each delay is the positive root of ½ g τ² + v τ − Δ = 0 in
+  // the form that does not cancel: 2Δ / (v + sign(v) sqrt(v² + 2gΔ)) for the face ahead, and
+  // (v + sign(v) sqrt(v² + 2gΔ)) / (−g) for the face behind (there v and g have opposite signs).
+  // Round-off can put a centre a hair beyond a face; its distance is then 0.
+  double face_delay(double x, double v, double lo, double hi, bool& up) const {
+    const double above = std::max(hi - x, 0.0);
+    const double below = std::min(lo - x, 0.0);
+    const bool rising = v > 0.0 || (v == 0.0 && g > 0.0);
+    const double ahead = rising ? above : below;
+    const double reach = v * v + 2.0 * g * ahead;
+    if (reach >= 0.0) {
+      up = rising;
+      const double denominator = v + (rising ? std::sqrt(reach) : -std::sqrt(reach));
+      return denominator == 0.0 ? 0.0 : 2.0 * ahead / denominator;  // 0/0 only at rest on a face
+    }
+    up = !rising;
+    const double back = std::sqrt(v * v + 2.0 * g * (rising ? below : above));
+    return (v + (rising ? back : -back)) / (-g);
   }
 };
 

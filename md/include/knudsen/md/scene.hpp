@@ -3,7 +3,9 @@
 // lengths and the measurements wanted — read from a TOML file whose keys scripts can write:
 //
 //   [system]   L_over_d = [Lx, Ly, Lz] (in d), nu_bar = ν̄ or N = count, e = restitution, seed,
-//              T = initial temperature (used without thermal walls; default 1)
+//              T = initial temperature (used without thermal walls; default 1),
+//              gravity = acceleration along x in T_unit / (m d) (default 0; negative pulls towards
+//              x = 0; needs walls)
 //   [walls]    x_low = { type = "thermal", T = T_C }, x_high = { type = "thermal", T = T_H }
 //              (no [walls] table: periodic in x as well)
 //   [run]      equilibrate, collect: collisions per particle (2 × pair collisions / N)
@@ -54,6 +56,9 @@ struct Scene {
   double restitution = 1.0;    // e
   std::uint64_t seed = 1;
   double initial_temperature = 1.0;  // [system] T, in the scene's temperature unit
+  // [system] gravity: acceleration along x in units of T_unit / (m d), i.e. g d m / T_unit, the
+  // potential energy a particle loses falling one diameter in units of the temperature unit.
+  double gravity = 0.0;
 
   bool walls = false;  // thermal (or other) walls at x = 0 and x = L_x; else periodic in x
   WallSpec x_low;

@@ -45,7 +45,10 @@ struct Schedule {
   std::uint32_t partner_collisions = 0;  // the partner's count when the collision was predicted
   std::array<std::int16_t, 3> cell{};    // cell coordinates of the centre
   std::int8_t crossing = 0;              // face crossed next: 2 × axis + (1 if moving up)
-  std::int8_t unused = 0;
+  // Under gravity, whether the next crossing in x is upwards: a particle rising slowly can turn
+  // round and leave through the lower face, so the direction comes from the prediction, not
+  // from the velocity's sign.
+  std::int8_t x_up = 0;
 };
 static_assert(sizeof(Schedule) == 56);
 
@@ -147,6 +150,9 @@ struct EngineState {
   EventCalendar calendar;
   Random random;
 
+  // Acceleration along x (uniform gravity), in engine units; 0 for straight paths.
+  double gravity = 0.0;
+
   double now = 0.0;                     // time of the last event, since the time origin
   double time_origin = 0.0;             // absolute time of the origin (reset from time to time)
   std::uint64_t next_origin_reset = 0;  // pair-collision count of the next time-origin reset
@@ -158,7 +164,16 @@ struct EngineState {
   // Where particle i is at time t (since the origin), without moving it.
   Vec3 position_at(std::size_t i, double t) const {
     const Particle& p = particles[i];
-    return p.position + (t - p.time) * p.velocity;
+    const double dt = t - p.time;
+    Vec3 r = p.position + dt * p.velocity;
+    if (gravity != 0.0) r.x += 0.5 * gravity * dt * dt;
+    return r;
+  }
+  // Its velocity at time t.
+  Vec3 velocity_at(std::size_t i, double t) const {
+    Vec3 v = particles[i].velocity;
+    if (gravity != 0.0) v.x += gravity * (t - particles[i].time);
+    return v;
   }
   // Renumbers the particles: the one now at k is the one that was at order[k] (order is a
   // permutation of 0 … N−1). Moves every per-particle array of the state and maps the partners and
@@ -168,7 +183,7 @@ struct EngineState {
   void renumber(const std::vector<std::int32_t>& order);
   // The particles in the order of their cells (x-major linear index; within a cell, by index).
   std::vector<std::int32_t> cell_order() const;
-  // Σ ½ m v², summed exactly now.
+  // Σ ½ m v² at `now`, summed exactly.
   double kinetic_energy() const;
   // Bytes held by the state's arrays (particles, schedules, cells, calendar).
   std::size_t memory_bytes() const;
