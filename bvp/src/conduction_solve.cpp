@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "knudsen/bvp/collocation.hpp"
 #include "knudsen/bvp/conduction.hpp"
 #include "knudsen/bvp/mesh.hpp"
 #include "knudsen/common/error.hpp"
@@ -196,6 +197,28 @@ std::optional<bvp::Solution> two_interval_solution(const ConductionProblem& prob
   }
 }
 
+// The first mesh of the adaptive solve, predicted from the two-interval solution's residual: it
+// falls as h^s, so splitting each interval as the adaptation would (mesh.hpp, at most
+// max_refinement parts) gives about the mesh whose residual meets the adaptation's target, and
+// the solve starts there instead of on the elastic guess's ten intervals, which Fig. 8a's dip
+// outgrows (2 Newton iterations on 10 intervals, then 1 on the 16 it asks for, become 2 on those
+// 16) and Fig. 8c does not need (10 and 5 for its error estimate become 4 and 2). Where the two
+// residuals differ by more than a halving's worth, 2^s, the profile has a layer (T_H/T_C = 100)
+// that two intervals cannot place: a uniform split of each half would put the nodes where the
+// layer is not, so the adaptation starts from the uniform `fallback` and finds it itself.
+std::vector<double> first_mesh(const ConductionProblem& problem, const bvp::Solution& coarse,
+                               const bvp::SolverOptions& options,
+                               const std::vector<double>& fallback) {
+  const int s = bvp::Scheme::of_order(options.order).residual_order();
+  const std::vector<double> indicator = bvp::residual_indicator(problem, coarse);
+  const auto [low, high] = std::minmax_element(indicator.begin(), indicator.end());
+  if (!(*high <= std::ldexp(*low, s))) return fallback;  // also where a residual is NaN
+  // the solver's target for the mesh it halves for the error estimate (solver.cpp)
+  const double target =
+      options.estimate_error ? std::ldexp(options.tolerance, s - 1) : options.tolerance;
+  return bvp::adapt_mesh(coarse.mesh(), indicator, target, s, options.mesh);
+}
+
 void add_warnings(const ConductionProblem& problem, Result& result, double tolerance) {
   const Checks& checks = result.checks;
   const double pole = problem.pole();
@@ -290,7 +313,7 @@ Result solve(const Parameters& parameters, const bvp::SolverOptions& options,
     if (std::optional<bvp::Solution> coarse = two_interval_solution(*problem, elastic, options)) {
       try {
         bvp::Guess improved = bvp::guess_from(*coarse);
-        improved.mesh = elastic.mesh;
+        improved.mesh = first_mesh(*problem, *coarse, options, elastic.mesh);
         result.solution = bvp::solve(*problem, improved, quick);
         result.solution.statistics.newton_iterations += coarse->statistics.newton_iterations;
         result.solution.statistics.jacobian_evaluations += coarse->statistics.jacobian_evaluations;
