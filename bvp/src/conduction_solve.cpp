@@ -213,10 +213,8 @@ std::vector<double> first_mesh(const ConductionProblem& problem, const bvp::Solu
   const std::vector<double> indicator = bvp::residual_indicator(problem, coarse);
   const auto [low, high] = std::minmax_element(indicator.begin(), indicator.end());
   if (!(*high <= std::ldexp(*low, s))) return fallback;  // also where a residual is NaN
-  // the solver's target for the mesh it halves for the error estimate (solver.cpp)
-  const double target =
-      options.estimate_error ? std::ldexp(options.tolerance, s - 1) : options.tolerance;
-  return bvp::adapt_mesh(coarse.mesh(), indicator, target, s, options.mesh);
+  return bvp::adapt_mesh(coarse.mesh(), indicator, bvp::adaptation_target(options), s,
+                         options.mesh);
 }
 
 void add_warnings(const ConductionProblem& problem, Result& result, double tolerance) {

@@ -172,6 +172,11 @@ double finer_residual(const Problem& problem, const Solution& fine,
 
 }  // namespace
 
+double adaptation_target(const SolverOptions& options) {
+  const int s = Scheme::of_order(options.order).residual_order();
+  return options.estimate_error ? std::ldexp(options.tolerance, s - 1) : options.tolerance;
+}
+
 Solution solve_on_mesh(const Problem& problem, const Guess& guess, const SolverOptions& options) {
   check_options(problem, options);
   const auto start = Clock::now();
@@ -250,7 +255,7 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
   // measured wherever the adapted one exceeds tol. Without the error estimate there is no finer
   // solution: then the adapted mesh's own residual must meet tol.
   const int s = scheme.residual_order();
-  double target = options.estimate_error ? std::ldexp(tol, s - 1) : tol;
+  double target = adaptation_target(options);
   int coarsenings = 0;
   constexpr int max_coarsenings = 4;
   for (int adaptation = 0;; ++adaptation) {

@@ -53,6 +53,12 @@ struct SolverOptions {
   NewtonOptions newton;
 };
 
+// The residual the adaptive solve asks of the mesh it adapts (step 2): with the error estimate,
+// that mesh is halved for the returned solution, whose residual is about 2^s times smaller, so it
+// is held to 2^(s−1) tol (a factor 2 to spare); without it, to tol. s = the scheme's residual
+// order.
+double adaptation_target(const SolverOptions& options);
+
 // An initial guess: a mesh and a function y(x) (nodal values and interior stage values are
 // sampled from it).
 struct Guess {
