@@ -62,6 +62,9 @@ expect_error "walls.x_low.T: temperature must be positive, got -1" 's/T = 1.0 }/
 expect_error "system.L_over_d[2]: the box must be at least 2 d long, got 1.5" 's/10.0, 10.0\]/10.0, 1.5]/'
 expect_error "measure.quantities: unknown quantity 'rho'" 's/"nu", "T"/"rho", "T"/'
 expect_error "walls.x_high.type: unknown wall type 'hot'" 's/x_high = { type = "thermal"/x_high = { type = "hot"/'
+expect_error "walls.x_low.U: the plate's speed into the gas must be finite and >= 0, got -1" 's/x_low  = { type = "thermal", T = 1.0 }/x_low = { type = "sawtooth", U = -1.0 }/'
+# gravity needs walls: the same scene without its [walls] table (periodic in x) is refused
+expect_error "bad.toml:6: system.gravity: gravity along x needs walls" 's/^seed = 3/seed = 3\ngravity = -0.1/; /^\[walls\]/,/^x_high/d'
 "$knudsen" md small.toml -o none.h5 --resume 2> err.txt
 [ $? -eq 2 ] && grep -q "no checkpoint 'none.h5.checkpoint'" err.txt || fail "--resume without a checkpoint: $(cat err.txt)"
 
