@@ -84,10 +84,35 @@ void Run::advance(std::uint64_t max_events) {
   const auto& counters = engine_->state().counters;
   while (!finished_ && max_events > 0) {
     const std::uint64_t before = counters.events;
+    const std::uint64_t pairs_before = counters.pair_collisions;
+    const double time_before = engine_->state().time();
     const std::uint64_t target = next_milestone();
     engine_->run(target, max_events);
     max_events -= std::min(max_events, counters.events - before);
+    check_progress(pairs_before, time_before, counters.events - before);
     if (counters.pair_collisions >= target) handle_milestones();
+  }
+}
+
+// A run whose events neither advance the time nor bring a pair collision is caught in a loop of
+// zero-delay events — in principle a particle at rest exactly on a wall that gravity presses it
+// against, whose next wall contact is then always now. A real run has neither for only a few
+// events at a time (crossings at one instant), so after a million such events (and 100 per
+// particle) it stops with a message instead of hanging.
+void Run::check_progress(std::uint64_t pairs_before, double time_before, std::uint64_t events) {
+  const EngineState& state = engine_->state();
+  if (state.counters.pair_collisions != pairs_before || state.time() != time_before) {
+    stalled_events_ = 0;
+    return;
+  }
+  stalled_events_ += events;
+  const std::uint64_t limit = 1'000'000 + 100 * static_cast<std::uint64_t>(scene_.N);
+  if (stalled_events_ > limit) {
+    throw SolverError(fmt::format(
+        "{}: the run has stalled at time {:.17g} after {} pair collisions: {} events without a "
+        "pair collision and without the time advancing (a particle at rest on a wall under "
+        "gravity, say); no results are written",
+        scene_.source, state.time(), state.counters.pair_collisions, stalled_events_));
   }
 }
 

@@ -273,3 +273,37 @@ blocks = 16
   CHECK(totals.energy_lost > 0.8 * injected);
   CHECK(r.T_mean->value > 0.0);
 }
+
+TEST_CASE(
+    "gravity: a particle at rest on a wall it is pressed against stops the run with a message") {
+  // At rest exactly on the floor, its next wall contact is always now: events without time. The
+  // run must say so, not hang.
+  const std::string text = R"([system]
+L_over_d = [10.0, 10.0, 10.0]
+N = 2
+gravity = -1.0
+[walls]
+x_low = { type = "specular" }
+x_high = { type = "specular" }
+[run]
+equilibrate = 0
+collect = 10
+[measure]
+quantities = []
+)";
+  Run run(parse_scene(text, "rest.toml"));
+  EngineState& state = run.engine().state();
+  state.particles[0].position = {0.5, 5.0, 5.0};
+  state.particles[0].velocity = {0.0, 0.0, 0.0};
+  state.particles[1].position = {9.0, 2.0, 2.0};
+  state.particles[1].velocity = {0.0, 0.3, 0.0};
+  assign_cells(state);
+  run.engine().predict_all();
+  try {
+    run_to_end(run);
+    FAIL("expected a SolverError");
+  } catch (const SolverError& error) {
+    CHECK(std::string(error.what()).find("the run has stalled") != std::string::npos);
+    CHECK(std::string(error.what()).find("rest.toml") != std::string::npos);
+  }
+}

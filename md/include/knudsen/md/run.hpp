@@ -42,6 +42,7 @@ class Run {
   Run(const Scene& scene, std::unique_ptr<Engine> engine);
   void plan();
   std::uint64_t next_milestone() const;
+  void check_progress(std::uint64_t pairs_before, double time_before, std::uint64_t events);
   void handle_milestones();
   template <class Io, class Self>
   static void exchange_progress(Io& io, Self& run);  // checkpoint fields, for writing and reading
@@ -55,6 +56,7 @@ class Run {
   std::vector<std::uint64_t> block_ends_;
   // progress
   std::uint64_t next_series_ = 0;
+  std::uint64_t stalled_events_ = 0;  // events since the time or the pair count last changed
   std::uint64_t next_block_ = 0;
   bool collecting_ = false;
   bool finished_ = false;
