@@ -9,14 +9,31 @@
 
 namespace knudsen::md {
 
+namespace {
+// "thermal (T = 1)", "sawtooth (U = 0.5)", "specular": a wall as the scene gives it.
+std::string describe(const WallSpec& wall) {
+  std::vector<std::string> parameters;
+  for (const auto& [name, value] : wall.parameters)
+    parameters.push_back(fmt::format("{} = {}", name, value));
+  if (parameters.empty()) return wall.type;
+  return fmt::format("{} ({})", wall.type, fmt::join(parameters, ", "));
+}
+}  // namespace
+
 std::vector<std::string> profile_comments(const Scene& scene) {
+  std::string boundaries = scene.walls ? fmt::format(", walls: x = 0 {}, x = L_x {}",
+                                                     describe(scene.x_low), describe(scene.x_high))
+                                       : ", periodic in x";
+  if (scene.gravity != 0.0) {
+    boundaries += fmt::format(", gravity = {} T_unit/(m d) along x", scene.gravity);
+  }
   return {
-      fmt::format("knudsen md {}: N = {}, nu_bar = {:.6g}, e = {}, L/d = [{}, {}, {}], seed = {}",
+      fmt::format("knudsen md {}: N = {}, nu_bar = {:.6g}, e = {}, L/d = [{}, {}, {}], seed = {}{}",
                   scene.source, scene.N, scene.nu_bar, scene.restitution, scene.box.x, scene.box.y,
-                  scene.box.z, scene.seed),
+                  scene.box.z, scene.seed, boundaries),
       fmt::format(
           "units: m = 1, lengths in L_x (x from 0 to 1, d = {:.8g}), temperatures in T_unit = {} "
-          "(the x = 0 wall's T, or the initial T without walls)",
+          "(the x = 0 wall's T if it has one, otherwise the initial T)",
           1.0 / scene.box.x, scene.temperature_unit),
       "q = q_kin (eq 4) + q_coll (eqs 5-6, k from particle 1 to 2: (dE2 - dE1) D k_x / (2 V dt)); "
       "*_se: standard errors from block averaging (jackknife)",

@@ -1,7 +1,7 @@
 // The HDF5 run file (serial HDF5 C API):
 //   /            attributes: format, format_version, knudsen_version, N, seed, collisions,
 //                collisions_per_particle, wall_seconds, collisions_per_second, e, nu_bar,
-//                L_over_d, temperature_unit, units
+//                L_over_d, temperature_unit, gravity (along x, T_unit/(m d)), units
 //   /scene       the scene's TOML text          /summary   the summary JSON
 //   /warnings    one string per warning
 //   /profiles/   reported strips: x, nu, nu_se, T, T_se, q, q_se, q_kin, ..., gamma, gamma_se
@@ -152,6 +152,7 @@ void write_file(hid_t file, const Scene& scene, const RunResults& r, const Measu
   attribute(file, "e", scene.restitution);
   attribute(file, "nu_bar", scene.nu_bar);
   attribute(file, "temperature_unit", scene.temperature_unit);
+  attribute(file, "gravity", scene.gravity);
   attribute(
       file, "units",
       fmt::format("m = 1, lengths in L_x (d = {:.8g}), temperatures in T_unit", 1.0 / scene.box.x));
