@@ -42,6 +42,7 @@ struct System {
   double e;
   bool walls;
   bool measured;
+  double gravity = 0.0;  // along x, T_C/(m d): what the parabolic paths cost
 };
 
 double cell_size = 0.0;  // --cell-size: 0 for the engine's choice
@@ -49,6 +50,7 @@ double cell_size = 0.0;  // --cell-size: 0 for the engine's choice
 std::string scene_text(const System& s) {
   std::string text = fmt::format(
       "[system]\nL_over_d = [{0}, {0}, {0}]\nnu_bar = {1}\ne = {2}\nseed = 1\n", s.L, s.nu, s.e);
+  if (s.gravity != 0.0) text += fmt::format("gravity = {}\n", s.gravity);
   if (s.walls)
     text +=
         "[walls]\nx_low = { type = \"thermal\", T = 1.0 }\nx_high = { type = \"thermal\", T = 2.0 "
@@ -215,6 +217,8 @@ int main(int argc, char** argv) {
   const std::vector<System> systems = {
       {"walls, nu 0.05, e 1", 35.0, 0.05, 1.0, true, true},
       {"walls, nu 0.05, e 0.99", 35.0, 0.05, 0.99, true, true},
+      // the same under weak gravity (g L_x / T_C = 0.35: the density varies by about 30%)
+      {"walls, gravity -0.01, nu 0.05, e 0.99", 35.0, 0.05, 0.99, true, true, -0.01},
       {"walls, nu 0.15, e 1", 35.0, 0.15, 1.0, true, true},
       {"walls, nu 0.15, e 0.99", 35.0, 0.15, 0.99, true, true},
       {"bare periodic, nu 0.05, e 1", 35.0, 0.05, 1.0, false, false},

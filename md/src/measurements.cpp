@@ -364,30 +364,31 @@ void Measurements::add_monotone_arc(StripSums& sums, double x0, double vx0, doub
     const int below = strip > 0 ? strip - 1 : (walls_ ? -1 : S - 1);
     const int above = strip < S - 1 ? strip + 1 : (walls_ ? -1 : 0);
     centre_time[strip] += tau;
-    double c2 = 0.0, flux = 0.0, cap_below = 0.0, cap_above = 0.0;
-    for (int m = 0; m < 4; ++m) {
-      const double t = ta + node[m] * tau;
-      const double vx = vx0 + g * t;
-      const double x = x0 + (vx0 + 0.5 * g * t) * t;
-      const double speed2 = vt2 + vx * vx;
-      c2 += weight[m] * speed2;
-      flux += weight[m] * 0.5 * speed2 * vx;  // ½ C² C_x (eq 4)
-      if (nu) {
-        cap_below += weight[m] * cap_volume(std::max(x - lower, 0.0));
-        cap_above += weight[m] * cap_volume(std::max(upper - x, 0.0));
-      }
+    // C² and ½ C² C_x are polynomials in v_x = vx0 + g τ, integrated in closed form; the
+    // divisions by g are done analytically (v_b − v_a = g τ), so nothing cancels as g → 0.
+    const double va = vx0 + g * ta, vb = vx0 + g * tb;
+    if (T) v2_time[strip] += (vt2 + (va * va + va * vb + vb * vb) / 3.0) * tau;
+    if (q) {  // (eq 4)
+      kinetic_flux[strip] += 0.25 * (va + vb) * (vt2 + 0.5 * (va * va + vb * vb)) * tau;
     }
-    if (T) v2_time[strip] += c2 * tau;
-    if (q) kinetic_flux[strip] += flux * tau;
     if (nu) {
       volume_time[strip] += sphere_volume * tau;
-      if (below >= 0) {
-        volume_time[strip] -= cap_below * tau;
-        volume_time[below] += cap_below * tau;
-      }
-      if (above >= 0) {
-        volume_time[strip] -= cap_above * tau;
-        volume_time[above] += cap_above * tau;
+      // The sphere reaches past at most one face (strips are at least d wide), and whether it
+      // does is fixed on a sub-interval (its ends include the planes r from each face). Only
+      // that cap, a degree-6 polynomial in τ, needs the quadrature.
+      const bool near_lower = x_middle - lower < r && below >= 0;
+      const bool near_upper = upper - x_middle < r && above >= 0;
+      if (near_lower || near_upper) {
+        double cap = 0.0;
+        for (int m = 0; m < 4; ++m) {
+          const double t = ta + node[m] * tau;
+          const double x = x0 + (vx0 + 0.5 * g * t) * t;
+          cap += weight[m] *
+                 cap_volume(near_lower ? std::max(x - lower, 0.0) : std::max(upper - x, 0.0));
+        }
+        const int other = near_lower ? below : above;
+        volume_time[strip] -= cap * tau;
+        volume_time[other] += cap * tau;
       }
     }
   }
