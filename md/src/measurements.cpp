@@ -299,7 +299,7 @@ void Measurements::add_monotone_arc(StripSums& sums, double x0, double vx0, doub
   const double lo = std::min(x0, x1), hi = std::max(x0, x1);
   const bool rising = vx0 > 0.0 || (vx0 == 0.0 && g > 0.0);
   // The time at which the centre is at x on this piece: the root of ½ g τ² + vx0 τ − Δ = 0 with
-  // the sign of the motion, in the form that does not cancel (as UniformGravity::face_delay).
+  // the sign of the motion, in the form that does not cancel (as UniformGravity::parabola_face_delay).
   auto time_at = [&](double x) {
     const double delta = x - x0;
     const double root = std::sqrt(std::max(vx0 * vx0 + 2.0 * g * delta, 0.0));

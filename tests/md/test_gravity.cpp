@@ -33,7 +33,7 @@ TEST_CASE("gravity: a parabola's predicted crossing is its first contact with a 
       if (k % 50 == 0) v = 0.0;
       if (k % 70 == 0) x = k % 140 == 0 ? lo : hi;  // starting on a face, as after a crossing
       bool up = false;
-      const double tau = motion.face_delay(x, v, lo, hi, up);
+      const double tau = motion.parabola_face_delay(x, v, lo, hi, up);
       REQUIRE(std::isfinite(tau));
       REQUIRE(tau >= 0.0);
       const double at = x + v * tau + 0.5 * g * tau * tau;

@@ -379,41 +379,24 @@ class EventLoop {
   }
 
   // When i next crosses a face of its cell along Axis (or touches a wall: the outer faces in x
-  // are then the contact planes). Round-off can put a centre a hair beyond a face; the delay is
-  // then 0. Under gravity the path in x is a parabola (Motion::face_delay).
+  // are then the contact planes); the motion component says when and in which direction.
   template <int Axis>
   void predict_axis(std::int32_t i) {
     const Particle& p = s_.particles[static_cast<std::size_t>(i)];
     Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
-    const double v = component<Axis>(p.velocity);
     const double* faces = s_.geometry.faces[Axis].data();
     const auto c = static_cast<std::size_t>(next.cell[Axis]);
-    if constexpr (Axis == 0 && Motion::accelerated) {
-      bool up = false;
-      next.axis_time[0] = p.time + motion_.face_delay(p.position.x, v, faces[c], faces[c + 1], up);
-      next.x_up = up ? 1 : 0;
-      return;
-    }
-    double t = never;
-    if (v > 0.0) {
-      t = p.time + std::max((faces[c + 1] - component<Axis>(p.position)) / v, 0.0);
-    } else if (v < 0.0) {
-      t = p.time + std::max((faces[c] - component<Axis>(p.position)) / v, 0.0);
-    }
-    next.axis_time[Axis] = t;
+    next.axis_time[Axis] = motion_.template face_time<Axis>(p, faces[c], faces[c + 1], next);
   }
 
   // The next crossing: the earliest of the three axes.
-  void choose_crossing(std::int32_t i) {
+  KNUDSEN_HOT_INLINE void choose_crossing(std::int32_t i) {
     Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
     int axis = 0;
     if (next.axis_time[1] < next.axis_time[static_cast<std::size_t>(axis)]) axis = 1;
     if (next.axis_time[2] < next.axis_time[static_cast<std::size_t>(axis)]) axis = 2;
     next.crossing_time = next.axis_time[static_cast<std::size_t>(axis)];
-    bool up = s_.particles[static_cast<std::size_t>(i)].velocity[axis] > 0.0;
-    if constexpr (Motion::accelerated) {
-      if (axis == 0) up = next.x_up != 0;
-    }
+    const bool up = motion_.moving_up(s_.particles[static_cast<std::size_t>(i)], next, axis);
     next.crossing = static_cast<std::int8_t>(2 * axis + (up ? 1 : 0));
   }
 

@@ -63,6 +63,21 @@ struct InelasticTC {
 };
 
 // ---- motion between events
+//
+// A motion component says how a particle moves between events: `advance` moves it to a time,
+// `sooner_contact` predicts a pair's contact, `face_time<Axis>` the time at which the centre of p
+// reaches the face of its cell below (lo) or above (hi) it along Axis, and `moving_up` the
+// direction of the crossing chosen next.
+
+// On a straight path: (face − x)/v after p's clock towards the face ahead, never at v = 0.
+// Round-off can put a centre a hair beyond a face; the delay is then 0.
+template <int Axis>
+KNUDSEN_HOT_INLINE double straight_face_time(const Particle& p, double lo, double hi) {
+  const double v = component<Axis>(p.velocity);
+  if (v > 0.0) return p.time + std::max((hi - component<Axis>(p.position)) / v, 0.0);
+  if (v < 0.0) return p.time + std::max((lo - component<Axis>(p.position)) / v, 0.0);
+  return never;
+}
 
 // Straight paths: nothing acts on a particle between events.
 struct FreeFlight {
@@ -74,6 +89,14 @@ struct FreeFlight {
   KNUDSEN_HOT_INLINE bool sooner_contact(const Particle& a, const Particle& b, const Vec3& offset,
                                          double now, double& best) const {
     return md::sooner_contact(a, b, offset, now, best);
+  }
+  template <int Axis>
+  KNUDSEN_HOT_INLINE double face_time(const Particle& p, double lo, double hi,
+                                      Schedule& /*next*/) const {
+    return straight_face_time<Axis>(p, lo, hi);
+  }
+  KNUDSEN_HOT_INLINE bool moving_up(const Particle& p, const Schedule& /*next*/, int axis) const {
+    return p.velocity[axis] > 0.0;
   }
 };
 
@@ -96,6 +119,23 @@ struct UniformGravity {
                                          double now, double& best) const {
     return md::sooner_contact(a, b, offset, now, g, best);
   }
+  // Along x the parabola (parabola_face_delay, which also gives the direction, kept in
+  // next.x_up); along y and z straight lines.
+  template <int Axis>
+  KNUDSEN_HOT_INLINE double face_time(const Particle& p, double lo, double hi,
+                                      Schedule& next) const {
+    if constexpr (Axis == 0) {
+      bool up = false;
+      const double delay = parabola_face_delay(p.position.x, p.velocity.x, lo, hi, up);
+      next.x_up = up ? 1 : 0;
+      return p.time + delay;
+    } else {
+      return straight_face_time<Axis>(p, lo, hi);
+    }
+  }
+  KNUDSEN_HOT_INLINE bool moving_up(const Particle& p, const Schedule& next, int axis) const {
+    return axis == 0 ? next.x_up != 0 : p.velocity[axis] > 0.0;
+  }
 
   // The delay until a centre at x with x-velocity v reaches the face below (lo) or above (hi)
   // it, and whether it is then moving up. x(τ) = x + v τ + ½ g τ². The face ahead (in the
@@ -105,7 +145,7 @@ struct UniformGravity {
   // the form that does not cancel: 2Δ / (v + sign(v) sqrt(v² + 2gΔ)) for the face ahead, and
   // (v + sign(v) sqrt(v² + 2gΔ)) / (−g) for the face behind (there v and g have opposite signs).
   // Round-off can put a centre a hair beyond a face; its distance is then 0.
-  double face_delay(double x, double v, double lo, double hi, bool& up) const {
+  double parabola_face_delay(double x, double v, double lo, double hi, bool& up) const {
     const double above = std::max(hi - x, 0.0);
     const double below = std::min(lo - x, 0.0);
     const bool rising = v > 0.0 || (v == 0.0 && g > 0.0);
