@@ -118,6 +118,19 @@ TEST_CASE("gravity: a scene asks for it along x, between walls") {
 }
 
 namespace {
+// A scene between specular walls with no measurements; `system` is the [system] table's body.
+std::string between_specular_walls(const std::string& system) {
+  return "[system]\n" + system + R"([walls]
+x_low = { type = "specular" }
+x_high = { type = "specular" }
+[run]
+equilibrate = 0
+collect = 10
+[measure]
+quantities = []
+)";
+}
+
 // Kinetic plus potential energy, Σ ½ v² − g Σ x, at the state's time.
 double total_energy(const EngineState& s) {
   double energy = 0.0;
@@ -129,22 +142,10 @@ double total_energy(const EngineState& s) {
 }  // namespace
 
 TEST_CASE("gravity: between specular walls an elastic gas keeps its energy, no pair overlaps") {
-  const std::string text = R"([system]
-L_over_d = [20.0, 8.0, 8.0]
-nu_bar = 0.1
-e = 1.0
-seed = 5
-gravity = -0.2
-[walls]
-x_low = { type = "specular" }
-x_high = { type = "specular" }
-[run]
-equilibrate = 0
-collect = 10
-[measure]
-quantities = []
-)";
-  const Scene scene = parse_scene(text, "gravity.toml");
+  const Scene scene =
+      parse_scene(between_specular_walls(
+                      "L_over_d = [20.0, 8.0, 8.0]\nnu_bar = 0.1\nseed = 5\ngravity = -0.2\n"),
+                  "gravity.toml");
   auto engine = make_engine(scene);
   CHECK(engine->features().gravity);
   const double start = total_energy(engine->state());
@@ -278,20 +279,9 @@ TEST_CASE(
     "gravity: a particle at rest on a wall it is pressed against stops the run with a message") {
   // At rest exactly on the floor, its next wall contact is always now: events without time. The
   // run must say so, not hang.
-  const std::string text = R"([system]
-L_over_d = [10.0, 10.0, 10.0]
-N = 2
-gravity = -1.0
-[walls]
-x_low = { type = "specular" }
-x_high = { type = "specular" }
-[run]
-equilibrate = 0
-collect = 10
-[measure]
-quantities = []
-)";
-  Run run(parse_scene(text, "rest.toml"));
+  Run run(
+      parse_scene(between_specular_walls("L_over_d = [10.0, 10.0, 10.0]\nN = 2\ngravity = -1.0\n"),
+                  "rest.toml"));
   EngineState& state = run.engine().state();
   state.particles[0].position = {0.5, 5.0, 5.0};
   state.particles[0].velocity = {0.0, 0.0, 0.0};
