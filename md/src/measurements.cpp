@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "knudsen/md/parabola.hpp"
 #include "knudsen/md/sphere_slab.hpp"
 
 namespace knudsen::md {
@@ -272,10 +273,10 @@ void Measurements::add_segment(StripSums& sums, double x0, double vx, double v2,
 
 // A parabolic path x(τ) = x0 + vx0 τ + ½ g τ², with the tangential speed squared vt2 constant.
 // It is split where it turns (vx = 0) and, on each monotone piece, at the times its centre
-// passes a strip face or comes within r of one (where the sphere–slab volume has a kink); each
-// sub-interval is integrated in time by 4-point Gauss–Legendre, which is exact there: the
-// integrands are polynomials in τ of degree ≤ 6 (a cap volume is a cubic in x, x is quadratic
-// in τ; C² is quadratic and ½ C² C_x cubic).
+// passes a strip face or comes within r of one (where the sphere–slab volume has a kink). On each
+// sub-interval C² and ½ C² C_x, polynomials in v_x, are integrated in closed form, and the cap
+// that reaches past a face (a cubic in x, x quadratic in τ: degree 6 in τ) by 4-point
+// Gauss–Legendre, which is exact for it. Gravity comes only with walls, so strips do not wrap.
 void Measurements::add_arc(StripSums& sums, double x0, double vx0, double vt2,
                            double duration) const {
   if (!(duration > 0.0)) return;
@@ -298,14 +299,9 @@ void Measurements::add_monotone_arc(StripSums& sums, double x0, double vx0, doub
   const double x1 = x0 + (vx0 + 0.5 * g * duration) * duration;
   const double lo = std::min(x0, x1), hi = std::max(x0, x1);
   const bool rising = vx0 > 0.0 || (vx0 == 0.0 && g > 0.0);
-  // The time at which the centre is at x on this piece: the root of ½ g τ² + vx0 τ − Δ = 0 with
-  // the sign of the motion, in the form that does not cancel (as UniformGravity::parabola_face_delay).
+  // The time at which the centre is at x on this piece.
   auto time_at = [&](double x) {
-    const double delta = x - x0;
-    const double root = std::sqrt(std::max(vx0 * vx0 + 2.0 * g * delta, 0.0));
-    const double denominator = vx0 + (rising ? root : -root);
-    const double tau = denominator == 0.0 ? 0.0 : 2.0 * delta / denominator;
-    return std::clamp(tau, 0.0, duration);
+    return std::clamp(parabola_time_to(x - x0, vx0, g, rising), 0.0, duration);
   };
   // the break points in x: strip faces and the planes r either side of them
   std::array<double, 64> breaks_buffer;
@@ -357,12 +353,10 @@ void Measurements::add_monotone_arc(StripSums& sums, double x0, double vx0, doub
     if (!(tau > 0.0)) continue;
     const double middle = 0.5 * (ta + tb);
     const double x_middle = x0 + (vx0 + 0.5 * g * middle) * middle;
-    long s = floor_to_long(x_middle * inverse_strip_width_);
-    if (walls_) s = std::clamp(s, 0L, static_cast<long>(S - 1));
-    const int strip = walls_ ? static_cast<int>(s) : static_cast<int>(((s % S) + S) % S);
-    const double lower = static_cast<double>(s) * w, upper = lower + w;
-    const int below = strip > 0 ? strip - 1 : (walls_ ? -1 : S - 1);
-    const int above = strip < S - 1 ? strip + 1 : (walls_ ? -1 : 0);
+    const int strip = strip_of(x_middle);
+    const double lower = static_cast<double>(strip) * w, upper = lower + w;
+    const int below = strip - 1;  // −1: the wall
+    const int above = strip + 1 < S ? strip + 1 : -1;
     centre_time[strip] += tau;
     // C² and ½ C² C_x are polynomials in v_x = vx0 + g τ, integrated in closed form; the
     // divisions by g are done analytically (v_b − v_a = g τ), so nothing cancels as g → 0.

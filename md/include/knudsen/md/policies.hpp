@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "knudsen/md/pair_collision.hpp"
+#include "knudsen/md/parabola.hpp"
 #include "knudsen/md/state.hpp"
 #include "knudsen/md/wall_law.hpp"
 
@@ -153,8 +154,7 @@ struct UniformGravity {
     const double reach = v * v + 2.0 * g * ahead;
     if (reach >= 0.0) {
       up = rising;
-      const double denominator = v + (rising ? std::sqrt(reach) : -std::sqrt(reach));
-      return denominator == 0.0 ? 0.0 : 2.0 * ahead / denominator;  // 0/0 only at rest on a face
+      return parabola_time_to(ahead, v, g, rising);
     }
     up = !rising;
     const double back = std::sqrt(v * v + 2.0 * g * (rising ? below : above));
