@@ -21,6 +21,8 @@ knudsen_add_library(md
     src/thermal_wall.cpp
     src/specular_wall.cpp
     src/sawtooth_wall.cpp
+    src/vibrating_wall.cpp
+    src/moving_wall.cpp
   DEPENDS knudsen::common
   PRIVATE_DEPENDS fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::HDF5)
 # The event loop's helpers are inline functions: keep them out of the dynamic symbol table so that

@@ -27,6 +27,7 @@ knudsen_add_test(test_md
                  DEPENDS knudsen::md PkgConfig::HDF5 nlohmann_json::nlohmann_json)
 knudsen_add_test(test_md_physics
                  SOURCES md/test_elastic_box.cpp md/test_walls.cpp md/test_cooling.cpp md/test_gravity.cpp
+                         md/test_vibrating_wall.cpp
                  DEPENDS knudsen::md knudsen::theory)
 
 # End-to-end: the knudsen executable on files, checked by a shell script.

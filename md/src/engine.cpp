@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "knudsen/md/event_loop.hpp"
+#include "knudsen/md/moving_wall.hpp"
 #include "knudsen/md/wall_law.hpp"
 
 namespace knudsen::md {
@@ -16,7 +17,8 @@ template <class Boundary, class Dissipation, class Observer, class Motion>
 class EngineImpl final : public Engine {
  public:
   EngineImpl(const Scene& scene, Boundary boundary, Dissipation dissipation, Motion motion) {
-    state_.geometry = make_geometry(scene.box, scene.walls, scene.cell_size, scene.nu_bar);
+    state_.geometry =
+        make_geometry(scene.box, scene.walls, scene.cell_size, scene.nu_bar, scene.wall_reach);
     const std::size_t N = scene.N;
     state_.particles.resize(N);
     state_.schedule.resize(N);
@@ -77,6 +79,16 @@ std::unique_ptr<Engine> with_dissipation(const Scene& scene, const EngineFeature
   return with_observer(scene, features.observed, std::move(boundary), Elastic{}, motion);
 }
 
+// Gravity only with walls (the scene checks it): 20 compiled loops, not 24.
+template <class Boundary>
+std::unique_ptr<Engine> with_motion(const Scene& scene, const EngineFeatures& features,
+                                    Boundary boundary) {
+  if (features.gravity) {
+    return with_dissipation(scene, features, std::move(boundary), UniformGravity{scene.gravity});
+  }
+  return with_dissipation(scene, features, std::move(boundary), FreeFlight{});
+}
+
 }  // namespace
 
 EngineFeatures features_for(const Scene& scene) {
@@ -91,13 +103,13 @@ std::size_t Engine::memory_bytes() const {
 std::unique_ptr<Engine> make_engine_unstarted(const Scene& scene) {
   const EngineFeatures features = features_for(scene);
   if (features.walls) {
-    WallBoundary walls{make_wall_law(scene.x_low, scene.temperature_unit),
-                       make_wall_law(scene.x_high, scene.temperature_unit)};
-    // Gravity only with walls (the scene checks it): 12 compiled loops, not 16.
-    if (features.gravity) {
-      return with_dissipation(scene, features, std::move(walls), UniformGravity{scene.gravity});
+    std::shared_ptr<const WallLaw> low = make_wall_law(scene.x_low, scene.temperature_unit);
+    std::shared_ptr<const WallLaw> high = make_wall_law(scene.x_high, scene.temperature_unit);
+    // Walls that move need the contact search; fixed ones (the usual case) do not compile it.
+    if (low->reach() > 0.0 || high->reach() > 0.0) {
+      return with_motion(scene, features, MovingWallBoundary{std::move(low), std::move(high)});
     }
-    return with_dissipation(scene, features, std::move(walls), FreeFlight{});
+    return with_motion(scene, features, WallBoundary{std::move(low), std::move(high)});
   }
   return with_dissipation(scene, features, PeriodicBoundary{}, FreeFlight{});
 }
@@ -112,9 +124,11 @@ std::unique_ptr<Engine> make_engine(const Scene& scene) {
 void place_particles(EngineState& state, const Scene& scene) {
   Random& random = state.random;
   const std::size_t N = scene.N;
-  const std::array<int, 3> n = plan_lattice(scene.box, scene.walls, N, "system");
-  const Vec3 origin{scene.walls ? 0.5 : 0.0, 0.0, 0.0};
-  const Vec3 usable{scene.walls ? scene.box.x - 1.0 : scene.box.x, scene.box.y, scene.box.z};
+  const double swept = scene.wall_reach[0] + scene.wall_reach[1];  // by moving walls
+  const std::array<int, 3> n = plan_lattice(scene.box, scene.walls, N, "system", swept);
+  const Vec3 origin{scene.walls ? 0.5 + scene.wall_reach[0] : 0.0, 0.0, 0.0};
+  const Vec3 usable{scene.walls ? scene.box.x - 1.0 - swept : scene.box.x, scene.box.y,
+                    scene.box.z};
   const Vec3 spacing{usable.x / n[0], usable.y / n[1], usable.z / n[2]};
 
   // N of the lattice's sites, chosen at random, then taken in lattice order (neighbours in space
@@ -186,8 +200,10 @@ void assign_cells(EngineState& state) {
     Schedule& s = state.schedule[k];
     p.time = state.now;
     for (int a = 0; a < 3; ++a) {
-      const int c = std::clamp(static_cast<int>(std::floor(p.position[a] / g.cell_width[a])), 0,
-                               g.cells[a] - 1);
+      // the cell whose faces enclose the centre (cells next to moving walls are wider)
+      const auto& faces = g.faces[static_cast<std::size_t>(a)];
+      const auto above = std::upper_bound(faces.begin() + 1, faces.end() - 1, p.position[a]);
+      const int c = static_cast<int>(above - faces.begin()) - 1;
       s.cell[static_cast<std::size_t>(a)] = static_cast<std::int16_t>(c);
     }
     p.cell = g.cell_index(s.cell[0], s.cell[1], s.cell[2]);

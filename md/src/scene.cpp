@@ -146,11 +146,12 @@ double Scene::wall_temperature(const WallSpec& wall) const {
   return found == wall.parameters.end() ? initial_temperature : found->second;
 }
 
-std::array<int, 3> plan_lattice(const Vec3& box, bool walls, std::size_t N,
-                                const std::string& key) {
-  // Usable length per axis: with walls the centres stay d/2 from each wall. Sites sit at the
-  // centres of n equal cells, so the spacing is usable/n and must exceed d.
-  std::array<double, 3> usable{walls ? box.x - 1.0 : box.x, box.y, box.z};
+std::array<int, 3> plan_lattice(const Vec3& box, bool walls, std::size_t N, const std::string& key,
+                                double wall_reach) {
+  // Usable length per axis: with walls the centres stay d/2 from each wall (and beyond the reach
+  // of moving ones). Sites sit at the centres of n equal cells, so the spacing is usable/n and
+  // must exceed d.
+  std::array<double, 3> usable{walls ? box.x - 1.0 - wall_reach : box.x, box.y, box.z};
   std::array<int, 3> most{};
   double capacity = 1.0;
   for (int a = 0; a < 3; ++a) {
@@ -286,9 +287,19 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     }
     scene.walls = !low_periodic;
     if (scene.walls) {
-      for (const WallSpec* wall : {&scene.x_low, &scene.x_high}) {
+      for (int side = 0; side < 2; ++side) {
         // Constructing the law checks its type and its parameters (names and ranges).
-        (void)make_wall_law(*wall, 1.0);
+        const WallSpec& wall = side == 0 ? scene.x_low : scene.x_high;
+        scene.wall_reach[static_cast<std::size_t>(side)] = make_wall_law(wall, 1.0)->reach();
+      }
+      const double reach = scene.wall_reach[0] + scene.wall_reach[1];
+      // the cell list needs three cells of width d between the sweeps of moving walls
+      if (reach > 0.0 && scene.box.x < reach + 5.0) {
+        throw InputError(fmt::format(
+            "{}: the moving walls sweep {} d of the box (2 A for a vibrating plate), which leaves "
+            "too little room: system.L_over_d[0] must be at least that plus 5 d, got {}",
+            scene.wall_reach[0] > 0.0 ? scene.x_low.where : scene.x_high.where, reach,
+            scene.box.x));
       }
     }
   }
@@ -425,7 +436,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   }
   (void)plan_lattice(
       scene.box, scene.walls, scene.N,
-      nu_bar ? reader.at(system, "system.", "nu_bar") : reader.at(system, "system.", "N"));
+      nu_bar ? reader.at(system, "system.", "nu_bar") : reader.at(system, "system.", "N"),
+      scene.wall_reach[0] + scene.wall_reach[1]);
   return scene;
 }
 

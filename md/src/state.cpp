@@ -6,9 +6,11 @@
 
 namespace knudsen::md {
 
-Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_bar) {
-  // Automatic width: about 1.1 d in a dilute gas, where cell crossings dominate and larger cells
-  // mean fewer of them; 1 d plus the margin when dense (measured in bench/md_speed).
+Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_bar,
+                       std::array<double, 2> wall_reach) {
+  // Automatic width: 1 d (plus the round-off margin) at every density. Wider cells mean fewer
+  // crossings in a dilute gas but more candidates per scan, and lose: at nu_bar 0.05 with walls,
+  // `knudsen_md_speed --cell-size 1.17 / 1.3 / 1.46` ran slower than the default.
   (void)nu_bar;
   const double target = cell_size > 0.0 ? cell_size : 1.0;
   // Cells must be wider than d by more than round-off in positions (~1e-13 d).
@@ -27,8 +29,22 @@ Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_
     faces[static_cast<std::size_t>(n)] = box[a];
   }
   if (walls) {  // a centre touches the wall half a diameter from it
-    g.faces[0].front() = 0.5;
-    g.faces[0].back() = box.x - 0.5;
+    auto& faces = g.faces[0];
+    faces.front() = 0.5;
+    faces.back() = box.x - 0.5;
+    // A moving wall's contact plane sweeps up to `reach` into the box: the cell next to it spans
+    // that sweep (its inner faces are dropped), so that only a particle in it can meet the wall.
+    constexpr double margin = 1e-9;
+    while (faces.size() > 2 && faces[1] <= faces.front() + wall_reach[0] + margin) {
+      faces.erase(faces.begin() + 1);
+    }
+    while (faces.size() > 2 && faces[faces.size() - 2] >= faces.back() - wall_reach[1] - margin) {
+      faces.erase(faces.end() - 2);
+    }
+    g.cells[0] = static_cast<int>(faces.size()) - 1;
+    if ((wall_reach[0] > 0.0 || wall_reach[1] > 0.0) && g.cells[0] < 3) {
+      throw std::invalid_argument("moving walls need at least three cells in x between them");
+    }
   }
   const std::array<int, 3> stride{1, g.cells[0], g.cells[0] * g.cells[1]};
   const std::array<int, 3> stride_y_major{g.cells[1], 1, g.cells[0] * g.cells[1]};

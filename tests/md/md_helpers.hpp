@@ -9,6 +9,15 @@
 
 namespace knudsen::md::testing {
 
+// Kinetic plus potential energy, Σ ½ v² − g Σ x, at the state's time.
+inline double total_energy(const EngineState& s) {
+  double energy = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    energy += 0.5 * norm2(s.velocity_at(i, s.now)) - s.gravity * s.position_at(i, s.now).x;
+  }
+  return energy;
+}
+
 inline RunResults run_to_end(Run& run) {
   while (!run.finished()) run.advance(std::uint64_t{1} << 24);
   return run.results(1.0);

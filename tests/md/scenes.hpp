@@ -18,6 +18,7 @@ struct SceneText {
   double gravity = 0.0;  // [system] gravity, written if non-zero
   bool walls = false;
   double T_low = 1.0, T_high = 2.0;
+  std::string x_low, x_high;  // other wall entries (e.g. a vibrating plate); empty: thermal
   double equilibrate = 0.0, collect = 10.0;
   int strips = 0;  // 0: the default
   std::string quantities = R"(["nu", "T", "q", "gamma", "Z"])";
@@ -31,10 +32,11 @@ struct SceneText {
     text += fmt::format("e = {}\nseed = {}\n", e, seed);
     if (gravity != 0.0) text += fmt::format("gravity = {}\n", gravity);
     if (walls) {
-      text += fmt::format(
-          "[walls]\nx_low = {{ type = \"thermal\", T = {} }}\nx_high = {{ type = \"thermal\", T = "
-          "{} }}\n",
-          T_low, T_high);
+      const std::string low =
+          x_low.empty() ? fmt::format("{{ type = \"thermal\", T = {} }}", T_low) : x_low;
+      const std::string high =
+          x_high.empty() ? fmt::format("{{ type = \"thermal\", T = {} }}", T_high) : x_high;
+      text += fmt::format("[walls]\nx_low = {}\nx_high = {}\n", low, high);
     }
     text += fmt::format("[run]\nequilibrate = {}\ncollect = {}\n", equilibrate, collect);
     text += fmt::format("[measure]\nquantities = {}\nseries_every = {}\nblocks = {}\n", quantities,

@@ -131,14 +131,6 @@ quantities = []
 )";
 }
 
-// Kinetic plus potential energy, Σ ½ v² − g Σ x, at the state's time.
-double total_energy(const EngineState& s) {
-  double energy = 0.0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    energy += 0.5 * norm2(s.velocity_at(i, s.now)) - s.gravity * s.position_at(i, s.now).x;
-  }
-  return energy;
-}
 }  // namespace
 
 TEST_CASE("gravity: between specular walls an elastic gas keeps its energy, no pair overlaps") {

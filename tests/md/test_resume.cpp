@@ -61,6 +61,10 @@ TEST_CASE("resume: checkpoints anywhere give results bit-identical to an uninter
   SUBCASE("under gravity") {
     text.gravity = -0.1;
   }
+  SUBCASE("on a vibrating floor, under gravity") {  // the plate's phase from the absolute time
+    text.gravity = -0.5;
+    text.x_low = R"({ type = "vibrating", A = 0.5, omega = 3.0, phase = 0.3 })";
+  }
   const Scene scene = text.scene();
   Run straight(scene);
   const RunResults expected = run_to_end(straight);

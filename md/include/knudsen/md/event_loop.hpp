@@ -15,6 +15,7 @@
 #include <bit>
 #include <cstdint>
 
+#include "knudsen/md/moving_wall.hpp"
 #include "knudsen/md/pair_collision.hpp"
 #include "knudsen/md/policies.hpp"
 #include "knudsen/md/state.hpp"
@@ -232,7 +233,11 @@ class EventLoop {
     Particle& p = s_.particles[static_cast<std::size_t>(i)];
     ++s_.counters.wall_hits;
     const Vec3 before = p.velocity;
-    p.velocity = boundary_.emit(side, before, s_.random);
+    if constexpr (Boundary::moving) {
+      p.velocity = boundary_.emit(side, before, s_.random, s_.time_origin + t);
+    } else {
+      p.velocity = boundary_.emit(side, before, s_.random);
+    }
     ++p.collisions;
     if constexpr (Observer::active) {
       observer_.on_wall_hit(s_, i, side, before, t);
@@ -380,6 +385,9 @@ class EventLoop {
 
   // When i next crosses a face of its cell along Axis (or touches a wall: the outer faces in x
   // are then the contact planes); the motion component says when and in which direction.
+  // With moving walls the boundary gives the x-event of a particle in a cell next to a wall (the
+  // earlier of its contact with the moving surface and its crossing of the far face), and the
+  // direction of every x-crossing is kept in the schedule (Schedule::x_up).
   template <int Axis>
   void predict_axis(std::int32_t i) {
     const Particle& p = s_.particles[static_cast<std::size_t>(i)];
@@ -387,6 +395,21 @@ class EventLoop {
     const double* faces = s_.geometry.faces[Axis].data();
     const auto c = static_cast<std::size_t>(next.cell[Axis]);
     next.axis_time[Axis] = motion_.template face_time<Axis>(p, faces[c], faces[c + 1], next);
+    if constexpr (Axis == 0 && Boundary::moving) {
+      const bool up = motion_.moving_up(p, next, 0);
+      const auto last = static_cast<std::size_t>(s_.geometry.cells[0] - 1);
+      if (c == 0 || c == last) {
+        const int side = c == 0 ? 0 : 1;
+        bool event_up = up;
+        const double delay = boundary_.edge_delay(
+            side, p, s_.time_origin + p.time, s_.gravity, faces[side == 0 ? 0 : c + 1],
+            next.axis_time[0] - p.time, (side == 0) == up, event_up);
+        next.axis_time[0] = p.time + delay;
+        next.x_up = event_up ? 1 : 0;
+      } else {
+        next.x_up = up ? 1 : 0;
+      }
+    }
   }
 
   // The next crossing: the earliest of the three axes.
@@ -396,7 +419,9 @@ class EventLoop {
     if (next.axis_time[1] < next.axis_time[static_cast<std::size_t>(axis)]) axis = 1;
     if (next.axis_time[2] < next.axis_time[static_cast<std::size_t>(axis)]) axis = 2;
     next.crossing_time = next.axis_time[static_cast<std::size_t>(axis)];
-    const bool up = motion_.moving_up(s_.particles[static_cast<std::size_t>(i)], next, axis);
+    const bool up = Boundary::moving && axis == 0
+                        ? next.x_up != 0
+                        : motion_.moving_up(s_.particles[static_cast<std::size_t>(i)], next, axis);
     next.crossing = static_cast<std::int8_t>(2 * axis + (up ? 1 : 0));
   }
 

@@ -25,10 +25,14 @@ namespace knudsen::md {
 
 struct PeriodicBoundary {
   static constexpr bool has_walls = false;
+  static constexpr bool moving = false;
 };
 
+// Walls that stay put: a hit is a crossing of the grid's outer face in x. (Walls that move:
+// MovingWallBoundary, moving_wall.hpp.)
 struct WallBoundary {
   static constexpr bool has_walls = true;
+  static constexpr bool moving = false;
   std::shared_ptr<const WallLaw> low;   // x = 0
   std::shared_ptr<const WallLaw> high;  // x = L_x
   Vec3 emit(int side, const Vec3& incoming, Random& random) const {

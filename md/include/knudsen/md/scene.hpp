@@ -7,7 +7,8 @@
 //              gravity = acceleration along x in T_unit / (m d) (default 0; negative pulls towards
 //              x = 0; needs walls)
 //   [walls]    x_low = { type = "thermal", T = T_C }, x_high = { type = "thermal", T = T_H }
-//              (no [walls] table: periodic in x as well)
+//              (no [walls] table: periodic in x as well); other types: "specular",
+//              "sawtooth" (U), "vibrating" (A, omega, phase)
 //   [run]      equilibrate, collect: collisions per particle (2 × pair collisions / N)
 //   [measure]  strips (default 30), quantities = ["nu", "T", "q", "gamma", "Z"], series_every,
 //              blocks (for the standard errors)
@@ -63,6 +64,9 @@ struct Scene {
   bool walls = false;  // thermal (or other) walls at x = 0 and x = L_x; else periodic in x
   WallSpec x_low;
   WallSpec x_high;
+  // How far each wall's surface can move into the box (d): 0 for fixed walls, 2A for a vibrating
+  // plate of amplitude A. The particles start beyond it.
+  std::array<double, 2> wall_reach{0.0, 0.0};
 
   double equilibrate = 0.0;  // collisions per particle before data collection
   double collect = 0.0;      // collisions per particle of data collection
@@ -89,6 +93,8 @@ Scene read_scene(const std::string& path);
 // Number of lattice sites per axis for N particles, with spacing ≥ d (and room for the random
 // displacement), centres at least d/2 from walls. Throws InputError naming `key` if they cannot
 // fit.
-std::array<int, 3> plan_lattice(const Vec3& box, bool walls, std::size_t N, const std::string& key);
+// `wall_reach`: the room in x taken by moving walls (the sum of Scene::wall_reach).
+std::array<int, 3> plan_lattice(const Vec3& box, bool walls, std::size_t N, const std::string& key,
+                                double wall_reach = 0.0);
 
 }  // namespace knudsen::md

@@ -71,7 +71,7 @@ struct Geometry {
   Vec3 box;
   bool walls = false;  // walls at x = 0 and x = L_x; otherwise periodic in x
   std::array<int, 3> cells{};
-  Vec3 cell_width;
+  Vec3 cell_width;  // of the uniform grid; the x cells next to moving walls are wider (see faces)
   std::array<std::vector<double>, 3> faces;
   std::array<std::vector<AxisNeighbours>, 3> neighbours;  // [axis][coordinate]
 
@@ -82,8 +82,11 @@ struct Geometry {
   }
 };
 
-// Cells, target width `cell_size` in d (0: automatic, chosen for the density).
-Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_bar);
+// Cells, target width `cell_size` in d (0: automatic, chosen for the density). `wall_reach`:
+// how far the contact planes of moving walls at x = 0 and x = L_x sweep into the box (0 for fixed
+// walls); the cell next to such a wall spans the sweep.
+Geometry make_geometry(const Vec3& box, bool walls, double cell_size, double nu_bar,
+                       std::array<double, 2> wall_reach = {0.0, 0.0});
 
 // Event counts, for diagnostics and the benchmarks.
 struct Counters {
