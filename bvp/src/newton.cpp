@@ -89,6 +89,11 @@ struct Newton::Impl {
   // Set for the duration of one KINSol call.
   NonlinearSystem* system = nullptr;
   std::exception_ptr error;
+  // Factorisations of `system` made in this KINSol call. Counted here, not read from
+  // KINGetNumJacEvals: a KINSol that returns KIN_INITIAL_GUESS_OK does so before it resets its
+  // counters, which then still hold the previous call's count (on another system of the same
+  // size), and a factorisation taken for this system's would be used uninitialised.
+  int factorizations = 0;
 
   Impl() = default;
   ~Impl() { release(); }
@@ -163,7 +168,9 @@ struct Newton::Impl {
   static int kinsol_jacobian(N_Vector x, N_Vector, SUNMatrix, void* data, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(data);
     try {
-      return self->system->factor(view(x)) ? 0 : -1;  // not evaluable or singular
+      if (!self->system->factor(view(x))) return -1;  // not evaluable or singular
+      ++self->factorizations;
+      return 0;
     } catch (...) {
       self->error = std::current_exception();
       return -1;
@@ -194,14 +201,14 @@ struct Newton::Impl {
     KINSetScaledStepTol(kinsol, 1e-3 * options.tolerance);
     system = &s;
     error = nullptr;
+    factorizations = 0;
     flag = KINSol(kinsol, u, KIN_LINESEARCH, uscale, fscale);
     system = nullptr;
     if (error) std::rethrow_exception(error);
-    long iterations = 0, jacobians = 0;
-    KINGetNumNonlinSolvIters(kinsol, &iterations);
-    KINGetNumJacEvals(kinsol, &jacobians);
+    long iterations = 0;
+    if (flag != KIN_INITIAL_GUESS_OK) KINGetNumNonlinSolvIters(kinsol, &iterations);
     report.iterations += static_cast<int>(iterations);
-    report.jacobians += static_cast<int>(jacobians);
+    report.jacobians += factorizations;
     const auto result = view(u);
     std::copy(result.begin(), result.end(), x.begin());
     return flag >= 0;
@@ -341,7 +348,7 @@ NewtonReport Newton::solve(NonlinearSystem& system, std::vector<double>& u,
       // Accept KINSOL's iterate only if one more simplified Newton correction is below tolerance.
       std::vector<double> F(N), dx(N);
       if (system.residual(u, F)) {
-        bool factored = report.jacobians > 0;
+        bool factored = impl.factorizations > 0;  // KINSOL's last factorisation, of this system
         if (!factored) {
           factored = factor(u);
           if (factored) ++report.jacobians;

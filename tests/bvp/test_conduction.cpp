@@ -255,3 +255,32 @@ TEST_CASE("bad parameters are InputErrors that name them") {
   rejects(case_of("jenkin", 0.1, 0.9, 2, 35), "did you mean 'jenkins'");
   rejects(case_of("jenkins", 0.1, 0.9, 2, 35, "cs"), "radial distribution");
 }
+
+TEST_CASE("a Newton solve that starts at its answer factors its own Jacobian (no stale one)") {
+  // Fig. 8a at tol 1e-2, order 4: the error estimate's coarse mesh starts from the finer solution,
+  // which KINSOL accepts at once (KIN_INITIAL_GUESS_OK); its counters then still held the previous
+  // call's Jacobians, on another system of the same size, whose factorisation was used: a crash
+  // (SIGSEGV) or a wrong correction. Every order and both theories, at the tolerances around it.
+  for (const char* theory : {"jenkins", "garzo-dufty"}) {
+    for (int order : {4, 6, 8}) {
+      for (double tol : {3e-2, 1e-2, 3e-3}) {
+        Parameters p;
+        p.theory = theory;
+        p.nu_bar = 0.15;
+        p.restitution = 0.99;
+        p.temperature_ratio = 1.0;
+        p.L_over_d = 35.0;
+        bvp::SolverOptions options;
+        options.order = order;
+        options.tolerance = tol;
+        CAPTURE(theory);
+        CAPTURE(order);
+        CAPTURE(tol);
+        const conduction::Result r = conduction::solve(p, options);
+        CHECK(r.solution.statistics.converged);
+        CHECK(r.solution.statistics.error_estimate <= tol);
+        CHECK(std::abs(r.checks.mass_defect) < tol);  // ν to tol: its mean to tol ν̄
+      }
+    }
+  }
+}
