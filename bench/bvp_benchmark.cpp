@@ -6,6 +6,11 @@
 //
 // Counters: nodes (mesh nodes of the returned solution), error (max over 2001 uniform points of
 // the relative error of T and ν), estimate (the solver's own error estimate), ok (1 if solved).
+//
+// The second method beside it, for the paper's cases: multiple shooting (bvp/shooting.hpp: CVODES
+// BDF between 12 uniform nodes, KINSOL on the continuity equations) at integration tolerances
+// 1e-4, 1e-6 and 1e-8, started from the order-4 collocation solution at tol 1e-2 (not timed),
+// its error measured the same way at the same 2001 points (integrated from the nodes).
 
 #include <benchmark/benchmark.h>
 
@@ -17,6 +22,8 @@
 #include <fmt/format.h>
 
 #include "knudsen/bvp/conduction.hpp"
+#include "knudsen/bvp/mesh.hpp"
+#include "knudsen/bvp/shooting.hpp"
 #include "knudsen/common/error.hpp"
 
 namespace {
@@ -99,6 +106,44 @@ void solve(benchmark::State& state, const Case& c, int order, double tol) {
   }
 }
 
+void shoot(benchmark::State& state, const Case& c, double tol) {
+  const auto& exact = reference(c);
+  knudsen::bvp::SolverOptions rough;
+  rough.order = 4;
+  rough.tolerance = 1e-2;
+  const auto start = knudsen::conduction::solve(c.parameters, rough);
+  const knudsen::conduction::ConductionProblem problem(c.parameters);
+  const auto guess = [&](double x, std::span<double> y) { start.solution.evaluate(x, y); };
+  knudsen::bvp::ShootingOptions options;
+  options.integration_tolerance = tol;
+  knudsen::bvp::ShootingSolution last;
+  bool solved = true;
+  for (auto _ : state) {
+    try {
+      last = knudsen::bvp::solve_by_shooting(problem, knudsen::bvp::uniform_mesh(0.0, 1.0, 12),
+                                             guess, options);
+    } catch (const knudsen::SolverError&) {
+      solved = false;
+    }
+    benchmark::DoNotOptimize(last.values.data());
+  }
+  state.counters["ok"] = solved ? 1 : 0;
+  if (solved) {
+    std::vector<double> xs(sample_points);
+    for (int k = 0; k < sample_points; ++k) xs[k] = static_cast<double>(k) / (sample_points - 1);
+    const std::vector<double> y = knudsen::bvp::shooting_values(problem, last, xs, tol);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      const double T = std::exp(y[4 * k + knudsen::conduction::log_temperature]);
+      const double nu = problem.packing_fraction(y[4 * k + knudsen::conduction::packing]);
+      worst = std::max(worst, std::abs(T - exact[k].T) / exact[k].T);
+      worst = std::max(worst, std::abs(nu - exact[k].nu) / exact[k].nu);
+    }
+    state.counters["nodes"] = 13;
+    state.counters["error"] = worst;
+  }
+}
+
 const bool registered = [] {
   for (const Case& c : cases()) {
     for (int order : {4, 6, 8}) {
@@ -108,6 +153,14 @@ const bool registered = [] {
             [c, order, tol](benchmark::State& state) { solve(state, c, order, tol); })
             ->Unit(benchmark::kMicrosecond);
       }
+    }
+  }
+  for (const Case& c : cases()) {
+    if (c.name.rfind("fig8", 0) != 0) continue;
+    for (double tol : {1e-4, 1e-6, 1e-8}) {
+      benchmark::RegisterBenchmark(fmt::format("{}/shooting/tol{:.0e}", c.name, tol).c_str(),
+                                   [c, tol](benchmark::State& state) { shoot(state, c, tol); })
+          ->Unit(benchmark::kMicrosecond);
     }
   }
   return true;

@@ -17,6 +17,7 @@ knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp compare/test
                  DEPENDS knudsen::compare knudsen::common)
 target_compile_definitions(test_compare PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 knudsen_add_test(test_bvp SOURCES bvp/test_scheme_and_mesh.cpp bvp/test_standard_problems.cpp
+                          bvp/test_multiple_shooting.cpp
                  DEPENDS knudsen::bvp)
 knudsen_add_test(test_conduction SOURCES bvp/test_conduction.cpp DEPENDS knudsen::conduction)
 # md: unit tests, then the physics validations (each short; statistics chosen in each file)

@@ -10,6 +10,7 @@
 
 #include "../theory/finite_difference.hpp"
 #include "knudsen/bvp/conduction.hpp"
+#include "knudsen/bvp/mesh.hpp"
 #include "knudsen/bvp/shooting.hpp"
 #include "knudsen/common/error.hpp"
 
@@ -254,6 +255,54 @@ TEST_CASE("bad parameters are InputErrors that name them") {
   rejects(case_of("jenkins", 0.1, 0.9, 2, 1), "--L-over-d");
   rejects(case_of("jenkin", 0.1, 0.9, 2, 35), "did you mean 'jenkins'");
   rejects(case_of("jenkins", 0.1, 0.9, 2, 35, "cs"), "radial distribution");
+}
+
+TEST_CASE("multiple shooting: on Fig. 8a it agrees with the collocation solver") {
+  conduction::Parameters p;
+  p.theory = "garzo-dufty";
+  p.nu_bar = 0.15;
+  p.restitution = 0.99;
+  p.temperature_ratio = 1.0;
+  p.L_over_d = 35.0;
+  bvp::SolverOptions options;
+  options.tolerance = 1e-10;
+  options.order = 8;
+  const conduction::Result collocation = conduction::solve(p, options);
+  const conduction::ConductionProblem problem(p);
+  // from a rough guess (the order-4 solution at tol 1e-2) on 12 uniform nodes
+  bvp::SolverOptions rough;
+  rough.tolerance = 1e-2;
+  rough.order = 4;
+  const conduction::Result start = conduction::solve(p, rough);
+  bvp::ShootingOptions shooting;
+  shooting.integration_tolerance = 1e-10;
+  shooting.newton.tolerance = 1e-12;
+  const bvp::ShootingSolution s = bvp::solve_by_shooting(
+      problem, bvp::uniform_mesh(0.0, 1.0, 12),
+      [&](double x, std::span<double> y) { start.solution.evaluate(x, y); }, shooting);
+  std::vector<double> xs;
+  for (int k = 0; k <= 200; ++k) xs.push_back(k / 200.0);
+  const std::vector<double> values = bvp::shooting_values(problem, s, xs, 1e-10);
+  double worst[4] = {0.0, 0.0, 0.0, 0.0};  // ln T, z, q, nu_cum: |difference| / (1 + |y|)
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    double y[4];
+    collocation.solution.evaluate(xs[k], y);
+    for (int c = 0; c < 4; ++c) {
+      worst[c] = std::max(worst[c], std::abs(values[k * 4 + c] - y[c]) / (1.0 + std::abs(y[c])));
+    }
+  }
+  CAPTURE(worst[0]);
+  CAPTURE(worst[1]);
+  CAPTURE(worst[2]);
+  CAPTURE(worst[3]);
+  // The collocation solution is good to about 1e-11; the shooting one has BDF's global error, tens
+  // of times its tolerance 1e-10 (measured: 4e-9 in ln T, 1e-9 in z, 2e-10 in nu_cum), and more in
+  // q, which the walls' conditions tie to T' (measured 3e-6 of |q| ~ 2700): bounds 3-5 times those.
+  CHECK(worst[0] < 2e-8);
+  CHECK(worst[1] < 1e-8);
+  CHECK(worst[2] < 1e-5);
+  CHECK(worst[3] < 1e-9);
+  CHECK(s.report.converged);
 }
 
 TEST_CASE("a Newton solve that starts at its answer factors its own Jacobian (no stale one)") {
