@@ -68,6 +68,7 @@ Solution continuation(const Family& family, double from, double to, const Soluti
   loose.tolerance = std::max(options.tolerance, settings.intermediate_tolerance);
   loose.estimate_error = false;
   loose.refine_on_failure = false;  // a failed step is retried smaller, not on a finer mesh
+  loose.max_adaptations = std::min(loose.max_adaptations, settings.corrector_adaptations);
 
   double lambda = from;
   Solution current = start;

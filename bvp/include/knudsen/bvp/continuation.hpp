@@ -30,6 +30,11 @@ struct ContinuationOptions {
   double max_step = 1.0;
   int max_steps = 400;
   double intermediate_tolerance = 1e-3;  // of the corrector solves before λ = to
+  // Mesh adaptations a corrector solve may take before its step counts as failed (and is retried
+  // at half the size). A step that needs more is too long for the layers it moves; without the
+  // cap a hopeless continuation spent minutes adapting each failing step (a fuzzed case: 221 s,
+  // 11 s with it), while every hard case of docs/bvp-hard-cases.md needs fewer.
+  int corrector_adaptations = 12;
   // Called after every accepted step (a caller can keep the last solution reached for its own
   // diagnostics when the continuation fails).
   std::function<void(double lambda, const Solution& solution)> on_step;
