@@ -33,7 +33,7 @@ double surface_contact_delay(const WallLaw& wall, double T0, double u0, double w
   const double K = std::abs(a) + wall.largest_acceleration();
   double tau = 0.0;
   for (int step = 0; step < most_steps; ++step) {
-    if (tau > horizon) return never;
+    if (!std::isfinite(tau) || tau > horizon) return never;  // also no return from beyond reach
     const double u = u0 + (w0 + 0.5 * a * tau) * tau;
     const double w = w0 + a * tau;
     if (u > reach + touching) {  // beyond the surface's reach: skip to the return, if any

@@ -109,6 +109,11 @@ TEST_CASE("vibrating wall: the contact search finds the first contact, as brute 
       ++contacts;
     }
   }
+  // beyond the plate's reach, at rest along x with nothing pulling it back: never, at once
+  const auto wall = plate(0.5, 2.0);
+  CHECK(surface_contact_delay(*wall, 3.0, 2.5, 0.0, 0.0, never) == never);
+  CHECK(surface_contact_delay(*wall, 3.0, 2.5, 0.1, 0.0, never) == never);
+  CHECK(surface_contact_delay(*wall, 3.0, 2.5, 0.1, 0.5, never) == never);
   CHECK(contacts > 1000);
   CHECK(nevers > 100);
   CHECK(grazes < 30);
