@@ -258,25 +258,13 @@ TEST_CASE("bad parameters are InputErrors that name them") {
 }
 
 TEST_CASE("multiple shooting: on Fig. 8a it agrees with the collocation solver") {
-  conduction::Parameters p;
-  p.theory = "garzo-dufty";
-  p.nu_bar = 0.15;
-  p.restitution = 0.99;
-  p.temperature_ratio = 1.0;
-  p.L_over_d = 35.0;
-  bvp::SolverOptions options;
-  options.tolerance = 1e-10;
-  options.order = 8;
-  const conduction::Result collocation = conduction::solve(p, options);
+  const Parameters p = case_of("garzo-dufty", 0.15, 0.99, 1.0, 35);
+  const conduction::Result collocation = conduction::solve(p, tolerance(1e-10, 8));
   const conduction::ConductionProblem problem(p);
   // from a rough guess (the order-4 solution at tol 1e-2) on 12 uniform nodes
-  bvp::SolverOptions rough;
-  rough.tolerance = 1e-2;
-  rough.order = 4;
-  const conduction::Result start = conduction::solve(p, rough);
+  const conduction::Result start = conduction::solve(p, tolerance(1e-2, 4));
   bvp::ShootingOptions shooting;
   shooting.integration_tolerance = 1e-10;
-  shooting.newton.tolerance = 1e-12;
   const bvp::ShootingSolution s = bvp::solve_by_shooting(
       problem, bvp::uniform_mesh(0.0, 1.0, 12),
       [&](double x, std::span<double> y) { start.solution.evaluate(x, y); }, shooting);
@@ -313,19 +301,11 @@ TEST_CASE("a Newton solve that starts at its answer factors its own Jacobian (no
   for (const char* theory : {"jenkins", "garzo-dufty"}) {
     for (int order : {4, 6, 8}) {
       for (double tol : {3e-2, 1e-2, 3e-3}) {
-        Parameters p;
-        p.theory = theory;
-        p.nu_bar = 0.15;
-        p.restitution = 0.99;
-        p.temperature_ratio = 1.0;
-        p.L_over_d = 35.0;
-        bvp::SolverOptions options;
-        options.order = order;
-        options.tolerance = tol;
+        const Parameters p = case_of(theory, 0.15, 0.99, 1.0, 35);
         CAPTURE(theory);
         CAPTURE(order);
         CAPTURE(tol);
-        const conduction::Result r = conduction::solve(p, options);
+        const conduction::Result r = conduction::solve(p, tolerance(tol, order));
         CHECK(r.solution.statistics.converged);
         CHECK(r.solution.statistics.error_estimate <= tol);
         CHECK(std::abs(r.checks.mass_defect) < tol);  // ν to tol: its mean to tol ν̄
