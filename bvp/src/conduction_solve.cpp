@@ -17,11 +17,17 @@
 
 namespace knudsen::conduction {
 
+namespace {
+State state_of(const ConductionProblem& problem, double x, const double (&y)[4]) {
+  return {x, std::exp(y[log_temperature]), problem.packing_fraction(y[packing]), y[heat_flux],
+          y[cumulative]};
+}
+}  // namespace
+
 State state_at(const ConductionProblem& problem, const bvp::Solution& solution, double x) {
   double y[4];
   solution.evaluate(x, y);
-  return {x, std::exp(y[log_temperature]), problem.packing_fraction(y[packing]), y[heat_flux],
-          y[cumulative]};
+  return state_of(problem, x, y);
 }
 
 std::vector<State> profile(const Result& result, int points) {
@@ -71,12 +77,22 @@ Checks check(const ConductionProblem& problem, const bvp::Solution& solution) {
       last_dense = x;
     }
   };
+  // the collocation polynomial's weights at the Gauss points, the same on every interval
+  const int stages = solution.scheme().stages();
+  std::vector<double> weights(gauss_t.size() * stages);
+  for (std::size_t k = 0; k < gauss_t.size(); ++k) {
+    solution.scheme().integrated_basis(gauss_t[k], std::span<double>(&weights[k * stages], stages));
+  }
   for (std::size_t i = 0; i + 1 < mesh.size(); ++i) {
     const double h = mesh[i + 1] - mesh[i];
-    visit(mesh[i], state_at(problem, solution, mesh[i]));
+    double y[4];
+    std::copy_n(solution.node(static_cast<int>(i)).data(), 4, y);
+    visit(mesh[i], state_of(problem, mesh[i], y));
     for (std::size_t k = 0; k < gauss_t.size(); ++k) {
       const double x = mesh[i] + gauss_t[k] * h;
-      const State s = state_at(problem, solution, x);
+      solution.evaluate_in(static_cast<int>(i),
+                           std::span<const double>(&weights[k * stages], stages), y);
+      const State s = state_of(problem, x, y);
       visit(x, s);
       mass += gauss_w[k] * h * s.nu;
       dissipation += gauss_w[k] * h * problem.closure().values(s.nu, s.T).dissipation.value;

@@ -37,12 +37,21 @@ void Solution::evaluate(double x, std::span<double> y) const {
   const int s = scheme_->stages();
   std::array<double, max_stages> w{};
   scheme_->integrated_basis(t, std::span<double>(w.data(), s));
+  evaluate_in(i, std::span<const double>(w.data(), s), y);
+}
+
+void Solution::evaluate_in(int i, std::span<const double> w, std::span<double> y) const {
+  const int s = scheme_->stages(), n = n_;
   const double h = mesh_[i + 1] - mesh_[i];
-  const double* f = slopes_.data() + std::size_t(i) * s * n_;
-  for (int c = 0; c < n_; ++c) {
+  const double* __restrict f = slopes_.data() + std::size_t(i) * s * n;
+  const double* __restrict node = nodes_.data() + std::size_t(i) * n;
+  const double* __restrict weight = w.data();
+  double* __restrict out = y.data();
+  // u = y_i + h Σ_j w_j f_ij, the sum in the order of j for each component
+  for (int c = 0; c < n; ++c) {
     double sum = 0.0;
-    for (int j = 0; j < s; ++j) sum += w[j] * f[j * n_ + c];
-    y[c] = nodes_[i * n_ + c] + h * sum;
+    for (int j = 0; j < s; ++j) sum += weight[j] * f[j * n + c];
+    out[c] = node[c] + h * sum;
   }
 }
 

@@ -101,13 +101,25 @@ struct Differences {
 
 Differences differences(const Solution& coarse, const Solution& fine) {
   const int n = coarse.components(), s = fine.scheme().stages(), N = coarse.intervals();
-  const auto& mesh = fine.mesh();
+  const int coarse_s = coarse.scheme().stages();
   Differences result{std::vector<double>(N, 0.0), std::vector<double>(N, 0.0)};
   std::vector<double> yc(n), yf(n), local(n);
-  // weighted difference at x against max(|u_{h/2}(x)|, scale)
-  const auto compare = [&](double x, std::span<const double> scale) {
-    coarse.evaluate(x, yc);
-    fine.evaluate(x, yf);
+  // The points compared sit at the same few local coordinates of every interval: in fine
+  // interval i (half of coarse interval i / 2) at t = 0 and at its interior stages c_k, which
+  // are t = (i mod 2 + t) / 2 of the coarse one. The polynomials' weights there, once.
+  std::vector<double> fine_weights(std::size_t(s) * s),
+      coarse_weights(2 * std::size_t(s) * coarse_s);
+  for (int k = 0; k < s; ++k) {
+    const double t = fine.scheme().c(k);
+    fine.scheme().integrated_basis(t, std::span<double>(&fine_weights[k * s], s));
+    for (int half = 0; half < 2; ++half) {
+      coarse.scheme().integrated_basis(
+          0.5 * (half + t),
+          std::span<double>(&coarse_weights[(half * s + k) * coarse_s], coarse_s));
+    }
+  }
+  // weighted difference at a point against max(|u_{h/2}|, scale)
+  const auto difference = [&](std::span<const double> scale) {
     double d = 0.0;
     for (int c = 0; c < n; ++c) {
       d = std::max(d, std::abs(yc[c] - yf[c]) / (1.0 + std::max(std::abs(yf[c]), scale[c])));
@@ -116,24 +128,36 @@ Differences differences(const Solution& coarse, const Solution& fine) {
   };
   const std::vector<double> none(n, 0.0);
   for (int i = 0; i < fine.intervals(); ++i) {
-    const int parent = i / 2;
-    const double h = mesh[i + 1] - mesh[i];
+    const int parent = i / 2, half = i % 2;
     for (int c = 0; c < n; ++c) {
       local[c] = std::max(std::abs(fine.node(i)[c]), std::abs(fine.node(i + 1)[c]));
     }
-    const double at_node = compare(mesh[i], none);
-    if (i % 2 == 0) {  // a coarse node: the end of this coarse interval and of the one before
+    // at the fine node: a coarse node (its value exactly) or the coarse midpoint
+    std::copy_n(fine.node(i).data(), n, yf.begin());
+    if (half == 0) {
+      std::copy_n(coarse.node(parent).data(), n, yc.begin());
+    } else {
+      coarse.evaluate_in(parent, std::span<const double>(&coarse_weights[s * coarse_s], coarse_s),
+                         yc);
+    }
+    const double at_node = difference(none);
+    if (half == 0) {  // a coarse node: the end of this coarse interval and of the one before
       result.nodal[parent] = std::max(result.nodal[parent], at_node);
       if (parent > 0) result.nodal[parent - 1] = std::max(result.nodal[parent - 1], at_node);
     } else {  // a coarse midpoint
       result.between[parent] = std::max(result.between[parent], at_node);
     }
     for (int k = 1; k + 1 < s; ++k) {
-      const double d = compare(mesh[i] + fine.scheme().c(k) * h, local);
-      result.between[parent] = std::max(result.between[parent], d);
+      fine.evaluate_in(i, std::span<const double>(&fine_weights[k * s], s), yf);
+      coarse.evaluate_in(
+          parent, std::span<const double>(&coarse_weights[(half * s + k) * coarse_s], coarse_s),
+          yc);
+      result.between[parent] = std::max(result.between[parent], difference(local));
     }
   }
-  result.nodal[N - 1] = std::max(result.nodal[N - 1], compare(mesh.back(), none));
+  std::copy_n(fine.node(fine.intervals()).data(), n, yf.begin());
+  std::copy_n(coarse.node(N).data(), n, yc.begin());
+  result.nodal[N - 1] = std::max(result.nodal[N - 1], difference(none));
   return result;
 }
 

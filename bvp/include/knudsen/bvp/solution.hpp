@@ -56,6 +56,9 @@ class Solution {
   // u(x) and u'(x) from the collocation polynomial; x outside [a, b] is clamped.
   void evaluate(double x, std::span<double> y) const;
   void derivative(double x, std::span<double> dy) const;
+  // u at x_i + t h in interval i, given w = scheme().integrated_basis(t): for many points at the
+  // same few t (quadrature points, another mesh's stages), whose weights are computed once.
+  void evaluate_in(int interval, std::span<const double> w, std::span<double> y) const;
   // One component at many points.
   std::vector<double> component(int c, const std::vector<double>& x) const;
 
