@@ -5,6 +5,10 @@
 # own medians, since one measurement is seconds of simulation.
 add_executable(knudsen_md_speed md_speed.cpp)
 target_link_libraries(knudsen_md_speed PRIVATE knudsen::md fmt::fmt knudsen_warnings)
+# An experiment on the engine's design (docs/md.md, "Tube registration"): a minimal elastic
+# periodic box with tube registration instead of cell-crossing events, to compare with the engine.
+add_executable(md_tube_experiment md_tube_experiment.cpp)
+target_link_libraries(md_tube_experiment PRIVATE knudsen_warnings)
 find_package(benchmark REQUIRED)
 
 # The conduction problem's solve time and accuracy per case, order and tolerance.
