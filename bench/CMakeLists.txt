@@ -9,6 +9,14 @@ target_link_libraries(knudsen_md_speed PRIVATE knudsen::md fmt::fmt knudsen_warn
 # periodic box with tube registration instead of cell-crossing events, to compare with the engine.
 add_executable(md_tube_experiment md_tube_experiment.cpp)
 target_link_libraries(md_tube_experiment PRIVATE knudsen_warnings)
+# It checks itself (exit code): energy to 1e-9, no pair closer than 1 − 1e-9 d, and the collision
+# rate within 2% of Enskog's with Carnahan–Starling g0, which is within 0.3% of the true rate at
+# these densities; 10⁵ collisions give about 0.5% statistical error. The second case starts with
+# every centre exactly on cell faces (L = 25: lattice spacing twice the cell width), where a tube
+# that ended at once would stall the run.
+add_test(NAME md_tube_experiment_dense COMMAND md_tube_experiment 20 0.15 100000 1 2)
+add_test(NAME md_tube_experiment_on_faces COMMAND md_tube_experiment 25 0.05 100000 1 2)
+set_tests_properties(md_tube_experiment_dense md_tube_experiment_on_faces PROPERTIES TIMEOUT 60)
 find_package(benchmark REQUIRED)
 
 # The conduction problem's solve time and accuracy per case, order and tolerance.

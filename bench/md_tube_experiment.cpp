@@ -19,7 +19,7 @@
 //
 //   build/bench/md_tube_experiment [L_over_d] [nu] [pair_collisions] [repeats] [cells_per_tube]
 //
-// (cells_per_tube a power of two, default 8).
+// (cells_per_tube ≥ 1, default 8).
 //
 // It prints pair collisions per second, and per pair collision the events, the pair tests and the
 // cells walked. The figures to compare it with are the engine's: `knudsen_md_speed --only "bare
@@ -72,12 +72,16 @@ struct Event {
 };
 
 struct TubeBox {
-  int N = 0, cells = 0;                    // particles, cells per axis
-  int cells_per_tube = 8, tube_shift = 3;  // cells_per_tube = 2^tube_shift
+  int N = 0, cells = 0;  // particles, cells per axis
+  int cells_per_tube = 8;
+  // Registration slots per particle, 2^slot_shift: cells_per_tube, plus up to three more while the
+  // tube would end now (a centre exactly on faces, as on the initial lattice), so that every tube
+  // reaches beyond the present and the run makes progress.
+  int slot_shift = 4;
   double L = 0, width = 0, inverse_width = 0, inverse_L = 0;
   std::vector<Particle> particles;
   std::vector<Schedule> schedule;
-  // Registrations: node k of particle i is i * cells_per_tube + k, listed in its cell.
+  // Registrations: node k of particle i is i * 2^slot_shift + k, listed in its cell.
   std::vector<std::int32_t> cell_head, node_next, node_cell, tested;
   std::vector<std::uint64_t> occupied;  // a bit per cell with a registration
   std::vector<int> wrap;                // wrap[c + 1], c in −1 … cells
@@ -99,7 +103,7 @@ struct TubeBox {
   }
 
   void register_in(int i, int cell) {
-    const int node = (i << tube_shift) + schedule[static_cast<std::size_t>(i)].cells++;
+    const int node = (i << slot_shift) + schedule[static_cast<std::size_t>(i)].cells++;
     node_cell[static_cast<std::size_t>(node)] = cell;
     node_next[static_cast<std::size_t>(node)] = cell_head[static_cast<std::size_t>(cell)];
     if (cell_head[static_cast<std::size_t>(cell)] < 0) mark(cell, true);
@@ -108,7 +112,7 @@ struct TubeBox {
   void deregister(int i) {
     Schedule& next = schedule[static_cast<std::size_t>(i)];
     for (int k = 0; k < next.cells; ++k) {
-      const int node = (i << tube_shift) + k, cell = node_cell[static_cast<std::size_t>(node)];
+      const int node = (i << slot_shift) + k, cell = node_cell[static_cast<std::size_t>(node)];
       std::int32_t* link = &cell_head[static_cast<std::size_t>(cell)];
       while (*link != node) link = &node_next[static_cast<std::size_t>(*link)];
       *link = node_next[static_cast<std::size_t>(node)];
@@ -150,7 +154,7 @@ struct TubeBox {
     if (!is_occupied(cell)) return;
     for (int node = cell_head[static_cast<std::size_t>(cell)]; node >= 0;
          node = node_next[static_cast<std::size_t>(node)]) {
-      const int j = node >> tube_shift;
+      const int j = node >> slot_shift;
       if (tested[static_cast<std::size_t>(j)] == scan) continue;
       tested[static_cast<std::size_t>(j)] = scan;
       test_pair(i, j, best, partner);
@@ -192,7 +196,7 @@ struct TubeBox {
           exit[0] <= exit[1] ? (exit[0] <= exit[2] ? 0 : 2) : (exit[1] <= exit[2] ? 1 : 2);
       leaves = exit[axis];
       // A collision later in the path would come after this cell is left.
-      if (now + best <= leaves || walked == cells_per_tube) break;
+      if (now + best <= leaves || (walked >= cells_per_tube && leaves > now)) break;
       ++cells_walked;
       const int step = p.velocity[axis] > 0 ? 1 : -1;
       c[axis] = wrap[static_cast<std::size_t>(c[axis] + step + 1)];
@@ -298,13 +302,13 @@ int main(int argc, char** argv) {
   const int repeats = argc > 4 ? std::atoi(argv[4]) : 3;
   TubeBox box;
   box.cells_per_tube = argc > 5 ? std::atoi(argv[5]) : 8;
-  box.tube_shift = 0;
-  while ((1 << box.tube_shift) < box.cells_per_tube && box.tube_shift < 20) ++box.tube_shift;
+  box.slot_shift = 0;
+  while ((1 << box.slot_shift) < box.cells_per_tube + 3 && box.slot_shift < 20) ++box.slot_shift;
   if (!(L >= 3) || !(nu > 0 && nu < 0.5) || !(pairs >= 1) || repeats < 1 ||
-      box.cells_per_tube < 1 || (1 << box.tube_shift) != box.cells_per_tube) {
+      box.cells_per_tube < 1 || box.cells_per_tube > 1000) {
     std::fprintf(stderr,
                  "usage: %s [L_over_d >= 3] [nu in (0, 0.5)] [pair_collisions] [repeats] "
-                 "[cells_per_tube: 1, 2, 4, 8, ...]\n",
+                 "[cells_per_tube in 1 … 1000]\n",
                  argv[0]);
     return 2;
   }
@@ -321,8 +325,8 @@ int main(int argc, char** argv) {
   box.schedule.assign(static_cast<std::size_t>(N), Schedule{});
   box.cell_head.assign(total_cells, -1);
   box.occupied.assign(total_cells / 64 + 2, 0);
-  box.node_next.assign(static_cast<std::size_t>(N) * box.cells_per_tube, -1);
-  box.node_cell.assign(static_cast<std::size_t>(N) * box.cells_per_tube, -1);
+  box.node_next.assign(static_cast<std::size_t>(N) << box.slot_shift, -1);
+  box.node_cell.assign(static_cast<std::size_t>(N) << box.slot_shift, -1);
   box.tested.assign(static_cast<std::size_t>(N), 0);
   // a cubic lattice, Maxwellian velocities at T = 1 with no net momentum
   int m = 1;
