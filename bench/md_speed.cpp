@@ -4,7 +4,8 @@
 // N = 10³ to 10⁶. Prints markdown tables (docs/md.md shows them).
 //
 //   knudsen_md_speed [--repeats R] [--collisions C] [--quick] [--only NAME] [--cell-size W]
-//                    [--scaling [--numbering LIST] [--sizes LIST] [--window P]]
+//                    [--scaling [--numbering LIST] [--prefetch LIST] [--sizes LIST] [--window P]
+//                     [--rounds R]]
 //   knudsen_md_speed --rss NAME    (one system alone, for the process's peak resident memory)
 //
 // --numbering (with --scaling) times each system under several numberings of its particles, in
@@ -14,12 +15,16 @@
 // Default: lattice. --sizes: the particle numbers (default 1e3,1e4,1e5,1e6).
 // --window P: time P collisions per particle each time (default: half of --collisions, at least
 // N pair collisions); --window 128 spans a whole interval between two time-origin resets.
+// --prefetch (with --scaling) times each system with prefetching `off`, `on` (at any N) and/or at
+// the engine's `default` threshold (prefetch_min_particles), in the same interleaved rounds.
+// --rounds R: rounds per size in --scaling (default 3).
 
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -28,6 +33,7 @@
 
 #include <fmt/format.h>
 
+#include "knudsen/md/event_loop.hpp"
 #include "knudsen/md/run.hpp"
 #include "knudsen/md/scene.hpp"
 
@@ -168,8 +174,10 @@ int main(int argc, char** argv) {
   bool scaling = false;
   std::string rss, only;
   std::vector<Numbering> numberings{Numbering::lattice};
+  std::vector<std::string> prefetches{"default"};
   std::vector<double> sizes{1e3, 1e4, 1e5, 1e6};
   double window = 0.0;  // --window: collisions per particle per timing in --scaling
+  int scaling_rounds = 3;
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];
     if (arg == "--repeats" && k + 1 < argc)
@@ -201,6 +209,16 @@ int main(int argc, char** argv) {
           return 2;
         }
       }
+    } else if (arg == "--prefetch" && k + 1 < argc) {
+      prefetches = split(argv[++k]);
+      for (const std::string& name : prefetches) {
+        if (name != "on" && name != "off" && name != "default") {
+          std::fprintf(stderr, "--prefetch: on, off or default, not '%s'\n", name.c_str());
+          return 2;
+        }
+      }
+    } else if (arg == "--rounds" && k + 1 < argc) {
+      scaling_rounds = std::max(1, std::atoi(argv[++k]));
     } else if (arg == "--window" && k + 1 < argc) {
       window = std::atof(argv[++k]);
     } else if (arg == "--sizes" && k + 1 < argc) {
@@ -209,7 +227,8 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s [--repeats R] [--collisions C] [--quick] [--rss NAME] [--only NAME] "
-                   "[--cell-size W] [--scaling [--numbering LIST] [--sizes LIST] [--window P]]\n",
+                   "[--cell-size W] [--scaling [--numbering LIST] [--prefetch LIST] [--sizes LIST] "
+                   "[--window P] [--rounds R]]\n",
                    argv[0]);
       return 2;
     }
@@ -278,14 +297,18 @@ int main(int argc, char** argv) {
     if (window > 0.0) return static_cast<std::uint64_t>(window * static_cast<double>(N) / 2.0);
     return std::max<std::uint64_t>(collisions / 2, static_cast<std::uint64_t>(N));
   };
+  const std::size_t default_prefetch = knudsen::md::prefetch_min_particles;
   if (scaling) {  // cost per collision against N, ν = 0.05 and 0.15, walls and measurements on
     std::string header = "\n|", rule = "|";
     for (const char* nu : {"0.05", "0.15"}) {
       header += fmt::format(" N (nu {}) |", nu);
       rule += "---|";
       for (Numbering n : numberings) {
-        header += fmt::format(" ns per collision, {} |", numbering_name(n));
-        rule += "---|";
+        for (const std::string& p : prefetches) {
+          header += fmt::format(" ns per collision, {}{} |", numbering_name(n),
+                                p == "default" ? "" : ", prefetch " + p);
+          rule += "---|";
+        }
       }
     }
     std::printf("%s\n%s\n", header.c_str(), rule.c_str());
@@ -297,13 +320,20 @@ int main(int argc, char** argv) {
         Run run(parse_scene(scene_text(s), "scaling"));
         time_collisions(run, static_cast<std::uint64_t>(5.0 * static_cast<double>(run.scene().N)));
         Labels labels = make_labels(run.scene().N);
-        std::vector<std::vector<double>> rates(numberings.size());
-        for (int r = 0; r < 3; ++r) {
+        std::vector<std::vector<double>> rates(numberings.size() * prefetches.size());
+        for (int r = 0; r < scaling_rounds; ++r) {
           for (std::size_t v = 0; v < numberings.size(); ++v) {
             renumber(run, labels, numberings[v]);
-            rates[v].push_back(time_collisions(run, window_pairs(run.scene().N)));
+            for (std::size_t q = 0; q < prefetches.size(); ++q) {
+              knudsen::md::prefetch_min_particles = prefetches[q] == "default" ? default_prefetch
+                                                    : prefetches[q] == "off"   ? SIZE_MAX
+                                                                               : 0;
+              rates[v * prefetches.size() + q].push_back(
+                  time_collisions(run, window_pairs(run.scene().N)));
+            }
           }
         }
+        knudsen::md::prefetch_min_particles = default_prefetch;
         row += fmt::format(" {} |", run.scene().N);
         for (const auto& r : rates) row += fmt::format(" {:.0f} |", 1e9 / median(r));
       }

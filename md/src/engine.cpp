@@ -11,6 +11,10 @@
 
 namespace knudsen::md {
 
+// About 6 MB of engine state (200 B per particle), beyond this machine's L2 caches. Measured with
+// knudsen_md_speed --scaling --prefetch off,on (docs/md.md).
+std::size_t prefetch_min_particles = 32768;
+
 namespace {
 
 template <class Boundary, class Dissipation, class Observer, class Motion>

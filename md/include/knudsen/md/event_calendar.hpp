@@ -38,6 +38,15 @@ class EventCalendar {
     return nodes_[static_cast<std::size_t>(i)].slot != not_scheduled;
   }
   std::size_t memory_bytes() const;
+  // Calls f(i) for the particles whose events come next: those left in the current bucket, and
+  // the first of the next bucket. A hint for prefetching their data; changes nothing.
+  template <class F>
+  void for_each_upcoming(F&& f) const {
+    for (const Entry& e : current_events_) f(e.id);
+    const std::int32_t head = ring_[static_cast<std::size_t>((current_ + 1) & mask_)];
+    if (head >= 0) f(head);
+  }
+  void prefetch_node(std::int32_t i) const { prefetch(&nodes_[static_cast<std::size_t>(i)]); }
   double bucket_width() const { return width_; }
   std::size_t bucket_count() const { return ring_.size(); }
 

@@ -22,6 +22,11 @@
 
 namespace knudsen::md {
 
+// From how many particles on each event asks for the data of the next few (prefetch_upcoming):
+// below, the state sits in the caches and the requests would only cost instructions. Read at
+// each EventLoop::run; the speed benchmark and a test change it.
+extern std::size_t prefetch_min_particles;
+
 template <class Boundary, class Dissipation, class Observer, class Motion = FreeFlight>
 class EventLoop {
  public:
@@ -51,6 +56,7 @@ class EventLoop {
   // Processes events until `pair_target` pair collisions have happened in all, or `max_events`
   // events have been processed by this call. Stopping and resuming changes nothing.
   void run(std::uint64_t pair_target, std::uint64_t max_events) {
+    prefetch_ = s_.size() >= prefetch_min_particles;
     for (std::uint64_t n = 0; s_.counters.pair_collisions < pair_target && n < max_events; ++n) {
       step();
       if (s_.counters.pair_collisions >= s_.next_origin_reset) reset_time_origin();
@@ -62,6 +68,7 @@ class EventLoop {
     const double t = s_.calendar.time(i);
     s_.now = t;
     ++s_.counters.events;
+    if (prefetch_) prefetch_upcoming();
     const Schedule& next = s_.schedule[static_cast<std::size_t>(i)];
     if (next.collision_time <= next.crossing_time) {
       const std::int32_t j = next.partner;
@@ -110,6 +117,19 @@ class EventLoop {
   }
 
  private:
+  // In a large system (state beyond the caches) each event's particle is a miss in memory: ask
+  // for the data of the next few events while this one runs. Out of line, so that the hot loop
+  // of a small system is compiled as if it were not there.
+  [[gnu::noinline]] void prefetch_upcoming() const {
+    s_.calendar.for_each_upcoming([this](std::int32_t j) {
+      const auto k = static_cast<std::size_t>(j);
+      prefetch(&s_.particles[k]);
+      prefetch(&s_.schedule[k]);
+      prefetch(reinterpret_cast<const char*>(&s_.schedule[k]) + 48);
+      s_.calendar.prefetch_node(j);
+    });
+  }
+
   static double event_time(const Schedule& next) {
     return std::min(next.collision_time, next.crossing_time);
   }
@@ -453,6 +473,7 @@ class EventLoop {
   Dissipation dissipation_;
   Observer& observer_;
   Motion motion_;
+  bool prefetch_ = false;
 };
 
 }  // namespace knudsen::md

@@ -18,6 +18,16 @@
 
 namespace knudsen::md {
 
+// Asks for the cache line at p ahead of its use; changes nothing else. An asm statement on x86,
+// since GCC deletes a loop whose body is only __builtin_prefetch calls.
+inline void prefetch(const void* p) {
+#if defined(__x86_64__) || defined(__i386__)
+  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+#else
+  __builtin_prefetch(p);
+#endif
+}
+
 template <class T>
 struct LargeArrayAllocator {
   using value_type = T;
