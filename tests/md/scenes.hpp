@@ -47,4 +47,21 @@ struct SceneText {
   Scene scene() const { return parse_scene(str(), "test.toml"); }
 };
 
+// A small box between thermal walls with dissipation and every measurement, which exercises all
+// kinds of event and state in a fraction of a second: N = 382 (20 × 10 × 10 d, ν̄ = 0.1),
+// e = 0.9 (so the TC model's per-particle clocks exist), 20 + 60 collisions per particle.
+inline SceneText small_walled_scene() {
+  SceneText text;
+  text.Lx = 20.0;
+  text.Ly = text.Lz = 10.0;
+  text.nu_bar = 0.1;
+  text.walls = true;
+  text.e = 0.9;
+  text.equilibrate = 20.0;
+  text.collect = 60.0;
+  text.series_every = 5.0;
+  text.blocks = 8;
+  return text;
+}
+
 }  // namespace knudsen::md::testing

@@ -39,16 +39,7 @@ RunResults run_with(const Scene& scene, std::size_t prefetch_from, std::vector<P
 
 TEST_CASE(
     "prefetch: forcing it on changes nothing in a run with walls, dissipation and measurements") {
-  SceneText text;
-  text.Lx = 20.0;
-  text.Ly = text.Lz = 10.0;
-  text.nu_bar = 0.1;  // N = 382
-  text.walls = true;
-  text.e = 0.9;
-  text.equilibrate = 20.0;
-  text.collect = 60.0;
-  text.blocks = 8;
-  const Scene scene = text.scene();
+  const Scene scene = small_walled_scene().scene();
   std::vector<Particle> off_end, on_end;
   const RunResults off = run_with(scene, SIZE_MAX, off_end);
   const RunResults on = run_with(scene, 0, on_end);

@@ -28,18 +28,9 @@ using namespace knudsen::md;
 using namespace knudsen::md::testing;
 
 namespace {
+// e = 0.9: the TC model's per-particle clocks must move with the particles
 SceneText renumber_scene() {
-  SceneText text;
-  text.Lx = 20.0;
-  text.Ly = text.Lz = 10.0;
-  text.nu_bar = 0.1;  // N = 382
-  text.walls = true;
-  text.e = 0.9;  // the TC model's per-particle clocks must move with the particles
-  text.equilibrate = 20.0;
-  text.collect = 60.0;
-  text.series_every = 5.0;
-  text.blocks = 8;
-  return text;
+  return small_walled_scene();
 }
 
 // The members of each cell's list, in list order.

@@ -17,16 +17,10 @@ using namespace knudsen::md::testing;
 
 namespace {
 SceneText resume_scene() {
-  SceneText text;
-  text.Lx = 20.0;
-  text.Ly = text.Lz = 10.0;
-  text.nu_bar = 0.1;  // N = 382
-  text.walls = true;
-  text.e = 0.9;
-  text.equilibrate =
-      150.0;  // more than 128 collisions per particle: time-origin resets on both sides
+  SceneText text = small_walled_scene();
+  // more than 128 collisions per particle: time-origin resets on both sides
+  text.equilibrate = 150.0;
   text.collect = 300.0;
-  text.series_every = 5.0;
   text.blocks = 16;
   return text;
 }
