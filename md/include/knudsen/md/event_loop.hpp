@@ -124,8 +124,8 @@ class EventLoop {
     s_.calendar.for_each_upcoming([this](std::int32_t j) {
       const auto k = static_cast<std::size_t>(j);
       prefetch(&s_.particles[k]);
-      prefetch(&s_.schedule[k]);
-      prefetch(reinterpret_cast<const char*>(&s_.schedule[k]) + 48);
+      prefetch(&s_.schedule[k]);  // 56 bytes: its last byte may be on the next line
+      prefetch(reinterpret_cast<const char*>(&s_.schedule[k]) + sizeof(Schedule) - 1);
       s_.calendar.prefetch_node(j);
     });
   }
