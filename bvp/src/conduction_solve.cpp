@@ -195,6 +195,21 @@ bvp::Guess elastic_guess(const ConductionProblem& problem) {
   });
 }
 
+// The quick tries from the elastic profile: when Newton cannot start from it, the continuation
+// below is the cure, not finer meshes, so they give up early — no uniform refinement of the first
+// mesh, no gentler mesh or restart after a failure on an adapted one — and KINSOL hands over to
+// the error-based damped Newton after 10 steps (where it has not converged by then it creeps
+// along its residual line search: 40 steps, then the damped Newton from there, took 107 Newton
+// iterations for Jenkins at e = 0.5, ratio 2; 10 take 58). Measured on the hard cases,
+// instructions of a whole `knudsen bvp` run (the figures in docs/bvp.md).
+bvp::SolverOptions first_try_options(const bvp::SolverOptions& options) {
+  bvp::SolverOptions quick = options;
+  quick.refine_on_failure = false;
+  quick.retry_gentler = false;
+  quick.newton.kinsol_max_iterations = 10;
+  return quick;
+}
+
 // The discrete problem on two intervals from the elastic profile, Newton to 10⁻³: its iterations
 // cost a fifth of those on the guess's ten intervals and it brings the dissipation's dip into the
 // first guess (Fig. 8a: 6 iterations on 10 intervals become 6 on 2 and 2 on 10). Empty if Newton
@@ -319,12 +334,9 @@ Result solve(const Parameters& parameters, const bvp::SolverOptions& options,
       }
     }
   } else {
-    // A quick try: when Newton cannot start from the elastic profile the continuation below is
-    // the cure, not finer meshes.
-    bvp::SolverOptions quick = options;
-    quick.refine_on_failure = false;
+    const bvp::SolverOptions quick = first_try_options(options);
     const bvp::Guess elastic = elastic_guess(*problem);
-    if (std::optional<bvp::Solution> coarse = two_interval_solution(*problem, elastic, options)) {
+    if (std::optional<bvp::Solution> coarse = two_interval_solution(*problem, elastic, quick)) {
       try {
         bvp::Guess improved = bvp::guess_from(*coarse);
         improved.mesh = first_mesh(*problem, *coarse, options, elastic.mesh);

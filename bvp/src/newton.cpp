@@ -196,7 +196,9 @@ struct Newton::Impl {
     auto us = view(uscale);
     for (int i = 0; i < size; ++i) us[i] = 1.0 / (1.0 + std::abs(x[i]));
     s.residual_weights(x, view(fscale));
-    KINSetNumMaxIters(kinsol, options.max_iterations);
+    KINSetNumMaxIters(kinsol, options.kinsol_max_iterations > 0
+                                  ? std::min(options.kinsol_max_iterations, options.max_iterations)
+                                  : options.max_iterations);
     KINSetFuncNormTol(kinsol, options.tolerance);
     KINSetScaledStepTol(kinsol, 1e-3 * options.tolerance);
     system = &s;

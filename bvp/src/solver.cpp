@@ -392,6 +392,12 @@ Solution solve(const Problem& problem, const Guess& guess, const SolverOptions& 
     const auto from_current = interpolant(current.solution);  // current is replaced only below
     MeshSolve next =
         solve_mesh(problem, scheme, next_mesh, from_current, newton, newton_settings, statistics);
+    if (!next.converged && !options.retry_gentler) {
+      throw SolverError(fmt::format(
+          "Newton's method did not converge on the adapted mesh of {} intervals from a converged "
+          "solution on {} intervals (residual {:.2e}): {}",
+          next_mesh.size() - 1, mesh.size() - 1, residual, next.report.failure));
+    }
     if (!next.converged) {
       // The interpolant of a poorly resolved solution can be too far from the new discrete
       // solution: step there more gently, bisecting only the intervals that failed.

@@ -4,10 +4,15 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
+#include "knudsen/bvp/collocation.hpp"
 #include "knudsen/bvp/continuation.hpp"
+#include "knudsen/bvp/newton.hpp"
 #include "knudsen/bvp/solver.hpp"
 #include "knudsen/common/error.hpp"
 #include "standard_problems.hpp"
@@ -263,4 +268,77 @@ TEST_CASE("failures are SolverErrors that say why, not profiles") {
     CHECK(message.find("continuation stalled at lambda = 3.5") != std::string::npos);
   }
   CHECK_THROWS_AS(solve(testing::t1(0.1), 6, 0.0), InputError);
+}
+
+TEST_CASE("kinsol_max_iterations hands a slow KINSOL over to the damped Newton, same answer") {
+  // Troesch at mu = 10 from a straight line on 20 intervals: KINSOL needs 11 steps; allowed 2,
+  // the error-based damped Newton finishes from its iterate.
+  const StandardProblem p = testing::troesch(10.0);
+  bvp::Collocation collocation(*p.problem, bvp::Scheme::of_order(6), bvp::uniform_mesh(0, 1, 20));
+  bvp::NewtonOptions options;
+  options.tolerance = 1e-10;
+  std::vector<std::vector<double>> answers;
+  std::vector<bvp::NewtonReport> reports;
+  for (int budget : {0, 2}) {
+    options.kinsol_max_iterations = budget;
+    std::vector<double> u = collocation.sample(p.guess);
+    bvp::Newton newton;
+    reports.push_back(newton.solve(collocation, u, options));
+    answers.push_back(u);
+  }
+  CHECK(reports[0].converged);
+  CHECK(reports[0].method == "kinsol");
+  CHECK(reports[0].iterations > 2);  // (else the budget below would not bind)
+  CHECK(reports[1].converged);
+  CHECK(reports[1].method == "damped newton");
+  double difference = 0.0;
+  for (std::size_t i = 0; i < answers[0].size(); ++i) {
+    difference = std::max(difference,
+                          std::abs(answers[0][i] - answers[1][i]) / (1 + std::abs(answers[0][i])));
+  }
+  CHECK(difference < 1e-9);  // both within their Newton tolerance, 1e-10, of the same root
+}
+
+TEST_CASE("without retry_gentler, a Newton failure on an adapted mesh ends the solve at once") {
+  // T2 at eps = 1e-2, made non-evaluable for x in (0.96, 0.964): the first mesh's collocation
+  // points miss the gap, the adapted mesh's do not. By default the solver then retries on a
+  // gentler mesh and from the initial guess; without the retries it stops there.
+  const StandardProblem t2 = testing::t2(1e-2);
+  const auto base = t2.problem;
+  const auto in_gap = [](double x) { return x > 0.96 && x < 0.964; };
+  bvp::ProblemFunctions f;
+  f.components = 2;
+  f.left_end = 0.0;
+  f.right_end = 1.0;
+  f.left_conditions = 1;
+  f.rhs = [base, in_gap](double x, std::span<const double> y, std::span<double> out) {
+    base->rhs(x, y, out);
+    if (in_gap(x)) out[1] = NAN;
+  };
+  f.rhs_jacobian = [base, in_gap](double x, std::span<const double> y, std::span<double> out,
+                                  std::span<double> J) {
+    base->rhs_jacobian(x, y, out, J);
+    if (in_gap(x)) out[1] = NAN;
+  };
+  f.left_boundary = [base](std::span<const double> y, std::span<double> g) {
+    base->left_boundary(y, g);
+  };
+  f.right_boundary = [base](std::span<const double> y, std::span<double> g) {
+    base->right_boundary(y, g);
+  };
+  const bvp::FunctionProblem gapped(f);
+  for (bool retry : {true, false}) {
+    bvp::SolverOptions options;
+    options.retry_gentler = retry;
+    CAPTURE(retry);
+    try {
+      bvp::solve(gapped, bvp::guess_from(gapped, 10, t2.guess), options);
+      FAIL("a problem that cannot be evaluated on the adapted mesh was solved");
+    } catch (const SolverError& error) {
+      const std::string message = error.what();
+      CAPTURE(message);
+      CHECK(message.find("did not converge on the adapted mesh") != std::string::npos);
+      CHECK((message.find("gentler") != std::string::npos) == retry);
+    }
+  }
 }

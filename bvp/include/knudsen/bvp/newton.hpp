@@ -30,6 +30,11 @@ struct NewtonOptions {
   // iterate is accepted as converged; 0 never.
   double stagnation_tolerance = 0.0;
   int max_iterations = 40;
+  // KINSOL's own budget, when smaller (0: max_iterations). Where KINSOL has not converged after
+  // a few steps it is creeping along a residual line search, and the error-based damped Newton,
+  // which takes over from KINSOL's iterate, gets there in fewer (conduction_solve.cpp's first
+  // tries from the elastic profile).
+  int kinsol_max_iterations = 0;
   bool use_kinsol = true;
   double min_damping = 1e-6;  // the damped Newton gives up when λ falls below this
 };

@@ -45,6 +45,8 @@ struct SolverOptions {
   double tolerance = 1e-6;        // on the returned solution's residual and error estimate
   bool estimate_error = true;     // step 3 above; without it the error estimate is not computed
   bool refine_on_failure = true;  // the 4× and 16× retries of step 1 (continuation turns them off)
+  // When Newton fails on an adapted mesh: retry on a gentler one, then from the initial guess.
+  bool retry_gentler = true;
   int max_adaptations = 40;
   MeshOptions mesh;
   // Newton's tolerance on its last correction is newton_tolerance_factor × tol (but not below
