@@ -76,9 +76,10 @@ def fit_power(t, y):
 def bvp_section(args, out):
     binary = os.path.join(args.build, "bench", "bench_bvp")
     repetitions = 3 if args.quick else 7
+    # the collocation runs only (NAME/orderK/tolT), not bench_bvp's multiple shooting
     stdout, _ = run([binary, f"--benchmark_repetitions={repetitions}",
-                     "--benchmark_report_aggregates_only=true", "--benchmark_format=json"]
-                    + (["--benchmark_filter=fig8"] if args.quick else []))
+                     "--benchmark_report_aggregates_only=true", "--benchmark_format=json",
+                     "--benchmark_filter=" + ("fig8" if args.quick else "") + ".*/order[0-9]+/"])
     data = json.loads(stdout)
     rows = []
     for b in data["benchmarks"]:

@@ -253,7 +253,9 @@ def run_scipy(problem, tol, exact, repetitions, fun=None):
 
 
 def run_knudsen(build, repetitions):
+    # the collocation runs only (NAME/orderK/tolT), not bench_bvp's multiple shooting
     out = subprocess.run([os.path.join(build, "bench", "bench_bvp"), "--benchmark_format=json",
+                          "--benchmark_filter=/order[0-9]+/",
                           f"--benchmark_repetitions={repetitions}",
                           "--benchmark_report_aggregates_only=true"],
                          check=True, capture_output=True, text=True).stdout
@@ -262,6 +264,8 @@ def run_knudsen(build, repetitions):
         if benchmark.get("aggregate_name") != "median":
             continue
         name, order, tol = benchmark["run_name"].rsplit("/", 2)
+        if not order.startswith("order"):
+            continue
         assert benchmark["time_unit"] == "us"
         rows[(name, int(order[len("order"):]), float(tol[len("tol"):]))] = {
             "time_us": benchmark["real_time"], "ok": benchmark["ok"] > 0.5,
