@@ -13,6 +13,7 @@ of nu and T, the warnings, and the wall time of the solve. Writes docs/bvp-hard-
 import argparse
 import os
 import re
+import statistics
 import subprocess
 import time
 
@@ -44,7 +45,16 @@ def number(pattern, text):
     return found.group(1) if found else "?"
 
 
-def run(build, theory, overrides, extra):
+def median_ms(argv, first, repeats):
+    """The median over `repeats` fresh processes of the solve's wall time (the first given)."""
+    times = [float(first)]
+    for _ in range(repeats - 1):
+        text = subprocess.run(argv, capture_output=True, text=True).stderr
+        times.append(float(number(r"wall time\s+(\S+) ms", text)))
+    return f"{statistics.median(times):.3f}"
+
+
+def run(build, theory, overrides, extra, repeats):
     parameters = dict(BASE, **overrides)
     command = ["knudsen", "bvp", "--theory", theory] + [
         f"--{k} {v:g}" for k, v in parameters.items()] + extra + ["--verify"]
@@ -66,7 +76,7 @@ def run(build, theory, overrides, extra):
             "shooting": number(r"summed mismatch (\S+?),", text),
             "max_nu": number(r"max nu (\S+)", text),
             "min_T": number(r"min T (\S+)", text),
-            "ms": number(r"wall time\s+(\S+) ms", text),
+            "ms": median_ms(argv, number(r"wall time\s+(\S+) ms", text), repeats),
             "how": number(r"converged \((.*)\)", text),
             "warnings": "; ".join(
                 ("close packing" if "random close packing" in line else "precision")
@@ -83,6 +93,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--build", default="build")
     parser.add_argument("--docs", default="docs")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="fresh processes per row whose median solve time is reported")
     args = parser.parse_args()
     lines = [
         "# Hard cases of issue 3",
@@ -92,8 +104,8 @@ def main():
         "tol 1e-6, order 6 unless named; Carnahan-Starling unless named). *estimate*: the "
         "solver's error estimate; *mass*: int nu dx - nu-bar; *energy*: (int gamma dx - "
         "(q(0) - q(L))) / scale; *shooting*: CVODES from every mesh node to the next, summed "
-        "mismatch max |dy|/(1 + |y|); *ms*: the solve's wall time inside the process (single "
-        "run, cold).",
+        "mismatch max |dy|/(1 + |y|); *ms*: the solve's wall time inside the process (median "
+        f"of {args.repeats} fresh processes, each cold).",
         "",
         "| case | theory | result | nodes | estimate | mass | energy | shooting | max nu | "
         "min T | warnings | ms |",
@@ -101,7 +113,7 @@ def main():
     ]
     for name, overrides, extra in CASES:
         for theory in ("jenkins", "garzo-dufty"):
-            row = run(args.build, theory, overrides, extra)
+            row = run(args.build, theory, overrides, extra, args.repeats)
             if row["status"] == 0:
                 lines.append(
                     f"| {name} | {theory} | converged ({row['how']}) | {row['nodes']} | "
