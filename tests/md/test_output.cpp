@@ -23,16 +23,9 @@ using namespace knudsen::md::testing;
 namespace fs = std::filesystem;
 
 TEST_CASE("output: CSV header and units, JSON keys, HDF5 contents") {
-  SceneText text;
-  text.Lx = 20.0;
-  text.Ly = text.Lz = 10.0;
-  text.nu_bar = 0.1;
-  text.walls = true;
+  SceneText text = small_walled_scene();
   text.e = 0.95;
-  text.equilibrate = 20.0;
-  text.collect = 60.0;
   text.series_every = 10.0;
-  text.blocks = 8;
   const Scene scene = text.scene();
   Run run(scene);
   const RunResults r = run_to_end(run);
