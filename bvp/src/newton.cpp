@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <iterator>
 #include <limits>
 #include <type_traits>
 
@@ -76,7 +77,8 @@ void silent_kinsol_errors(int, const char*, const char*, char*, void*) {}
 // KINSOL drives the iteration; the linear algebra is the system's own (for the collocation
 // equations: stage condensation and a band LU). KINSOL sees it through a SUNLinearSolver of
 // "direct" type whose setup and solve call the system, and a placeholder SUNMatrix (KINSOL's
-// matrix-based interface requires one; the factorisation lives in the system).
+// matrix-based interface requires one; the factorisation lives in the system). One Impl is a
+// KINSOL instance for systems of one size; Newton takes them from a pool (below).
 struct Newton::Impl {
   detail::SundialsContext context;
   int size = -1;
@@ -95,8 +97,10 @@ struct Newton::Impl {
   // size), and a factorisation taken for this system's would be used uninitialised.
   int factorizations = 0;
 
-  Impl() = default;
+  explicit Impl(int n) { prepare(n); }
   ~Impl() { release(); }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   void release() {
     if (kinsol) KINFree(&kinsol);
@@ -110,10 +114,8 @@ struct Newton::Impl {
     A = nullptr;
   }
 
-  void prepare(NonlinearSystem& s) {
-    if (s.size() == size) return;
-    release();
-    size = s.size();
+  void prepare(int n) {
+    size = n;
     rhs.resize(size);
     u = N_VNew_Serial(size, context);
     uscale = N_VClone(u);
@@ -217,8 +219,59 @@ struct Newton::Impl {
   }
 };
 
-Newton::Newton() : impl_(std::make_unique<Impl>()) {}
-Newton::~Newton() = default;
+// KINSOL instances kept for reuse, by size. Creating one (KINCreate, KINInit's work vectors, the
+// wrappers) and freeing it cost about 15 thousand instructions, a tenth of a small conduction
+// solve (Fig. 8c) that meets three sizes of system; a sweep or continuation meets the same sizes
+// again and again. Per thread, the few most recently returned, and only small ones: a large
+// system's solve dwarfs its set-up, and its vectors are not worth keeping.
+struct Newton::Pool {
+  static constexpr std::size_t capacity = 4;
+  static constexpr int largest_kept = 1 << 14;  // unknowns (KINSOL keeps about 8 vectors)
+  std::vector<std::unique_ptr<Impl>> kept;
+  // Set when the thread's pool is destroyed (at thread exit), for a Newton that outlives it.
+  static thread_local bool gone;
+
+  ~Pool() { gone = true; }
+
+  std::unique_ptr<Impl> take(int size) {
+    for (auto it = kept.rbegin(); it != kept.rend(); ++it) {
+      if ((*it)->size == size) {
+        std::unique_ptr<Impl> found = std::move(*it);
+        kept.erase(std::next(it).base());
+        return found;
+      }
+    }
+    return std::make_unique<Impl>(size);
+  }
+  void give(std::unique_ptr<Impl> done) {
+    if (!done || done->size > largest_kept) return;
+    if (kept.size() == capacity) kept.erase(kept.begin());  // the least recently returned
+    kept.push_back(std::move(done));
+  }
+};
+thread_local bool Newton::Pool::gone = false;
+
+Newton::Pool& Newton::pool() {
+  static thread_local Pool instances;
+  return instances;
+}
+
+Newton::Impl& Newton::instance(int size) {
+  if (!impl_ || impl_->size != size) {
+    if (Pool::gone) {
+      impl_ = std::make_unique<Impl>(size);
+    } else {
+      if (impl_) pool().give(std::move(impl_));
+      impl_ = pool().take(size);
+    }
+  }
+  return *impl_;
+}
+
+Newton::Newton() = default;
+Newton::~Newton() {
+  if (impl_ && !Pool::gone) pool().give(std::move(impl_));
+}
 
 bool Newton::solve_linear(NonlinearSystem& system, std::span<const double> u,
                           std::span<double> rhs) {
@@ -333,8 +386,7 @@ bool damped_newton(NonlinearSystem& system, std::vector<double>& u, const Newton
 
 NewtonReport Newton::solve(NonlinearSystem& system, std::vector<double>& u,
                            const NewtonOptions& options) {
-  Impl& impl = *impl_;
-  impl.prepare(system);
+  Impl& impl = instance(system.size());
   NewtonReport report;
   const std::vector<double> initial = u;
   const std::size_t N = u.size();

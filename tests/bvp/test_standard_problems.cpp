@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "knudsen/bvp/collocation.hpp"
@@ -297,6 +298,48 @@ TEST_CASE("kinsol_max_iterations hands a slow KINSOL over to the damped Newton, 
                           std::abs(answers[0][i] - answers[1][i]) / (1 + std::abs(answers[0][i])));
   }
   CHECK(difference < 1e-9);  // both within their Newton tolerance, 1e-10, of the same root
+}
+
+TEST_CASE("a pooled KINSOL instance gives the answer of a fresh one, whatever it solved before") {
+  // Newton keeps KINSOL instances for reuse by size (newton.cpp): one that last solved Bratu on
+  // 7 intervals, or that a Newton had for another size, must leave no trace in Troesch's
+  // iterates on 7 intervals, where KINSOL's line search shortens steps (its scaling and step
+  // bound then matter). A new thread has an empty pool: its instance is fresh.
+  const StandardProblem troesch = testing::troesch(10.0);
+  const StandardProblem bratu = testing::bratu(1.0, 1.5171645990507544, 0.1);
+  const bvp::Scheme& scheme = bvp::Scheme::of_order(6);
+  bvp::Collocation troesch_system(*troesch.problem, scheme, bvp::uniform_mesh(0, 1, 7));
+  bvp::Collocation bratu_system(*bratu.problem, scheme, bvp::uniform_mesh(0, 1, 7));
+  bvp::Collocation finer_system(*troesch.problem, scheme, bvp::uniform_mesh(0, 1, 20));
+  REQUIRE(troesch_system.size() == bratu_system.size());
+  bvp::NewtonOptions options;
+  options.tolerance = 1e-10;
+  const auto solve = [&](bvp::Newton& newton, bvp::Collocation& system, const StandardProblem& p) {
+    std::vector<double> u = system.sample(p.guess);
+    const bvp::NewtonReport report = newton.solve(system, u, options);
+    REQUIRE(report.converged);
+    return std::make_pair(u, report);
+  };
+  std::pair<std::vector<double>, bvp::NewtonReport> fresh;
+  std::thread([&] {
+    bvp::Newton newton;
+    fresh = solve(newton, troesch_system, troesch);
+  }).join();
+  {
+    bvp::Newton first;
+    solve(first, bratu_system, bratu);  // its instance goes back to the pool
+  }
+  bvp::Newton newton;
+  const auto reused = solve(newton, troesch_system, troesch);  // takes Bratu's instance
+  solve(newton, finer_system, troesch);                        // another size: another instance
+  const auto again = solve(newton, troesch_system, troesch);   // and back
+  for (const auto& run : {reused, again}) {
+    CHECK(run.first == fresh.first);  // bit for bit
+    CHECK(run.second.iterations == fresh.second.iterations);
+    CHECK(run.second.jacobians == fresh.second.jacobians);
+    CHECK(run.second.method == fresh.second.method);
+  }
+  CHECK(fresh.second.iterations > 3);  // KINSOL did enough for leftover state to show
 }
 
 TEST_CASE("without retry_gentler, a Newton failure on an adapted mesh ends the solve at once") {

@@ -63,7 +63,10 @@ class Newton {
   bool solve_linear(NonlinearSystem& system, std::span<const double> u, std::span<double> rhs);
 
  private:
-  struct Impl;
+  struct Impl;  // a KINSOL instance for systems of one size
+  struct Pool;  // instances kept for reuse (newton.cpp)
+  static Pool& pool();
+  Impl& instance(int size);
   std::unique_ptr<Impl> impl_;
 };
 
