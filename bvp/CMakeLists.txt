@@ -11,6 +11,7 @@ knudsen_add_library(bvp
     src/solution.cpp
     src/collocation.cpp
     src/newton.cpp
+    src/serial_vector.cpp
     src/mesh.cpp
     src/solver.cpp
     src/continuation.cpp

@@ -15,6 +15,7 @@
 #include <sundials/sundials_matrix.h>
 #include <sundials/sundials_version.h>
 
+#include "serial_vector.hpp"
 #include "sundials_context.hpp"
 
 namespace knudsen::bvp {
@@ -118,6 +119,7 @@ struct Newton::Impl {
     size = n;
     rhs.resize(size);
     u = N_VNew_Serial(size, context);
+    detail::use_compiled_operations(u);  // before the clones, which inherit them
     uscale = N_VClone(u);
     fscale = N_VClone(u);
     A = SUNMatNewEmpty(context);

@@ -15,6 +15,7 @@
 
 #include "band_lu.hpp"
 #include "knudsen/common/error.hpp"
+#include "serial_vector.hpp"
 #include "sundials_context.hpp"
 
 namespace knudsen::bvp {
@@ -31,6 +32,7 @@ class Integrator {
         jacobian_(static_cast<std::size_t>(n_ * n_)),
         slope_(static_cast<std::size_t>(n_)) {
     y_ = N_VNew_Serial(n_, context_);
+    detail::use_compiled_operations(y_);
     A_ = SUNDenseMatrix(n_, n_, context_);
     LS_ = SUNLinSol_Dense(y_, A_, context_);
     cvode_ = CVodeCreate(CV_BDF, context_);
