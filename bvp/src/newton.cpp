@@ -224,8 +224,8 @@ struct Newton::Impl {
 // KINSOL instances kept for reuse, by size. Creating one (KINCreate, KINInit's work vectors, the
 // wrappers) and freeing it cost about 16 thousand instructions; a small conduction solve (Fig.
 // 8c) meets three sizes of system, and those set-ups were 15% of it. A sweep or continuation
-// meets the same sizes again and again. Per thread, the few most recently returned, and only small ones: a large
-// system's solve dwarfs its set-up, and its vectors are not worth keeping.
+// meets the same sizes again and again. Per thread, the few most recently returned, and only small
+// ones: a large system's solve dwarfs its set-up, and its vectors are not worth keeping.
 struct Newton::Pool {
   static constexpr std::size_t capacity = 4;
   static constexpr int largest_kept = 1 << 14;  // unknowns (KINSOL keeps about 8 vectors)
