@@ -18,7 +18,7 @@ uniform points against a reference solution (knudsen at tol 1e-11, order 8; benc
 knudsen's own errors against the same reference). knudsen's times come from bench_bvp (Google
 Benchmark), scipy's from time.perf_counter (the median of --repetitions solves).
 
-The machine is shared and its speed drifts by up to 1.5x over minutes, so the two are timed in
+The machine is shared and its speed drifts by up to 2x over minutes, so the two are timed in
 interleaved rounds: each round runs bench_bvp once over every case, then scipy over every case.
 The table gives the median over the rounds of each time, and for the speed-up the median (and
 the range) over the rounds of the ratio within a round, which a drift between rounds leaves alone.
@@ -276,7 +276,8 @@ def run_knudsen(build):
 
 
 def median_rows(rounds):
-    """Per key, the row of the first round with the median time over the rounds."""
+    """Per key: the first round's row (nodes, error), with the median time over the rounds and
+    ok only if every round converged."""
     merged = {}
     for key in rounds[0]:
         rows = [r[key] for r in rounds if key in r]
@@ -421,8 +422,9 @@ def main():
               f"{worst:.1e}", file=sys.stderr)
         cases.append((case, exact, problem, numpy_closure))
     knudsen_rounds, scipy_rounds, numpy_rounds = [], [], []
+    writes_docs = not (args.scipy_only or args.cases)
     for round_index in range(args.rounds):
-        if not args.scipy_only:
+        if writes_docs:  # knudsen's times go into the docs only
             knudsen_rounds.append(run_knudsen(args.build))
         scipy, scipy_numpy = {}, {}
         for case, exact, problem, numpy_closure in cases:
@@ -439,7 +441,7 @@ def main():
         numpy_rounds.append(scipy_numpy)
     scipy, scipy_numpy = median_rows(scipy_rounds), median_rows(numpy_rounds)
 
-    if args.scipy_only or args.cases:  # the docs come from full runs only
+    if not writes_docs:  # the docs come from full runs only
         return
     knudsen = median_rows(knudsen_rounds)
     ratios = (speedups(knudsen_rounds, scipy_rounds), speedups(knudsen_rounds, numpy_rounds))
