@@ -143,7 +143,6 @@ struct Newton::Impl {
     KINSetLinearSolver(kinsol, LS, A);
     KINSetJacFn(kinsol, &Impl::kinsol_jacobian);
     KINSetMaxSetupCalls(kinsol, 1);  // a fresh Jacobian every step: quadratic convergence
-    KINSetPrintLevel(kinsol, std::getenv("KTRACE") ? 1 : 0);
 #if SUNDIALS_VERSION_MAJOR < 7
     KINSetErrHandlerFn(kinsol, silent_kinsol_errors, nullptr);
 #endif
