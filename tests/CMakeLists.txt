@@ -19,6 +19,7 @@ target_compile_definitions(test_compare PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SO
 find_package(SUNDIALS 6 REQUIRED)  # test_serial_vector compares with SUNDIALS' own operations
 knudsen_add_test(test_bvp SOURCES bvp/test_scheme_and_mesh.cpp bvp/test_standard_problems.cpp
                           bvp/test_multiple_shooting.cpp bvp/test_serial_vector.cpp
+                          bvp/test_band_lu.cpp
                  DEPENDS knudsen::bvp SUNDIALS::nvecserial_shared)
 knudsen_add_test(test_conduction SOURCES bvp/test_conduction.cpp DEPENDS knudsen::conduction)
 # md: unit tests, then the physics validations (each short; statistics chosen in each file)
