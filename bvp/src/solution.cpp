@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <type_traits>
 
 namespace knudsen::bvp {
 
@@ -40,19 +41,36 @@ void Solution::evaluate(double x, std::span<double> y) const {
   evaluate_in(i, std::span<const double>(w.data(), s), y);
 }
 
-void Solution::evaluate_in(int i, std::span<const double> w, std::span<double> y) const {
-  const int s = scheme_->stages(), n = n_;
-  const double h = mesh_[i + 1] - mesh_[i];
-  const double* __restrict f = slopes_.data() + std::size_t(i) * s * n;
-  const double* __restrict node = nodes_.data() + std::size_t(i) * n;
-  const double* __restrict weight = w.data();
-  double* __restrict out = y.data();
-  // u = y_i + h Σ_j w_j f_ij, the sum in the order of j for each component
+namespace {
+
+// u = y_i + h Σ_j w_j f_ij, the sum in the order of j for each component; n components and s
+// stages either compile-time constants (the loops unroll) or run-time values, the same
+// arithmetic either way.
+template <class Components, class Stages>
+void interpolate(Components n, Stages s, const double* __restrict f, const double* __restrict node,
+                 const double* __restrict weight, double h, double* __restrict out) {
   for (int c = 0; c < n; ++c) {
     double sum = 0.0;
     for (int j = 0; j < s; ++j) sum += weight[j] * f[j * n + c];
     out[c] = node[c] + h * sum;
   }
+}
+
+template <int V>
+using Count = std::integral_constant<int, V>;
+
+}  // namespace
+
+void Solution::evaluate_in(int i, std::span<const double> w, std::span<double> y) const {
+  const int s = scheme_->stages(), n = n_;
+  const double h = mesh_[i + 1] - mesh_[i];
+  const double* f = slopes_.data() + std::size_t(i) * s * n;
+  const double* node = nodes_.data() + std::size_t(i) * n;
+  // the conduction problem (4 components) at orders 4, 6 and 8
+  if (n == 4 && s == 3) return interpolate(Count<4>{}, Count<3>{}, f, node, w.data(), h, y.data());
+  if (n == 4 && s == 4) return interpolate(Count<4>{}, Count<4>{}, f, node, w.data(), h, y.data());
+  if (n == 4 && s == 5) return interpolate(Count<4>{}, Count<5>{}, f, node, w.data(), h, y.data());
+  interpolate(n, s, f, node, w.data(), h, y.data());
 }
 
 void Solution::derivative(double x, std::span<double> dy) const {
