@@ -71,6 +71,10 @@ Collocation::Collocation(const Problem& problem, const Scheme& scheme, std::vect
   band_pivots_.carve(next_long, (N + 1) * n);
 }
 
+namespace {
+detail::Tableau tableau_of(const Scheme& scheme);
+}  // namespace
+
 bool Collocation::same_as_last(std::span<const double> u) const {
   return last_valid_ && std::memcmp(u.data(), last_u_.data(), u.size() * sizeof(double)) == 0;
 }
@@ -105,34 +109,18 @@ bool Collocation::residual(std::span<const double> u, std::span<double> F) {
   }
   last_valid_ = false;
   if (!all_finite(u) || !evaluate(u)) return false;
-  const int n = n_, s = s_, m = m_;
+  const int n = n_;
   problem_->left_boundary(u.first(n), F.first(k_));
-  const double* Z = u.data() + nodal_size();
-  double* G = F.data() + nodal_size();
-  for (int i = 0; i < N_; ++i) {
-    const double h = mesh_[i + 1] - mesh_[i];
-    const double* ya = u.data() + i * n;
-    const double* yb = ya + n;
-    const double* fa = node_f_.data() + i * n;
-    const double* fb = fa + n;
-    const double* FZ = stage_f_.data() + std::size_t(i) * m * n;
-    for (int c = 0; c < n; ++c) {
-      double sum = scheme_->b(0) * fa[c] + scheme_->b(s - 1) * fb[c];
-      for (int kk = 0; kk < m; ++kk) sum += scheme_->b(kk + 1) * FZ[kk * n + c];
-      F[k_ + i * n + c] = (yb[c] - ya[c]) / h - sum;
+  const detail::Tableau tableau = tableau_of(*scheme_);
+  detail::dispatch(n, m_, [&](auto size) {
+    for (int i = 0; i < N_; ++i) {
+      const std::size_t at = i;
+      detail::interval_residual(size, tableau, mesh_[i + 1] - mesh_[i], u.data() + i * n,
+                                node_f_.data() + i * n, stage_f_.data() + at * size.m * n,
+                                u.data() + nodal_size() + at * size.m * n, F.data() + k_ + i * n,
+                                F.data() + nodal_size() + at * size.m * n);
     }
-    const double* Zi = Z + std::size_t(i) * m * n;
-    double* Gi = G + std::size_t(i) * m * n;
-    for (int kk = 0; kk < m; ++kk) {
-      const int j = kk + 1;
-      const double cj = scheme_->c(j);
-      for (int c = 0; c < n; ++c) {
-        double sum = scheme_->a_tilde(j, 0) * fa[c] + scheme_->a_tilde(j, s - 1) * fb[c];
-        for (int ll = 0; ll < m; ++ll) sum += scheme_->a_tilde(j, ll + 1) * FZ[ll * n + c];
-        Gi[kk * n + c] = Zi[kk * n + c] - (1 - cj) * ya[c] - cj * yb[c] - h * sum;
-      }
-    }
-  }
+  });
   problem_->right_boundary(u.subspan(N_ * n, n), F.subspan(k_ + N_ * n, n - k_));
   if (!all_finite(F)) return false;
   last_u_.assign(u.begin(), u.end());

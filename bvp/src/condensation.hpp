@@ -187,6 +187,33 @@ bool factor_interval(Size size, Scratch<Size>& scratch, const Tableau& t, double
   return true;
 }
 
+// The collocation equations of one interval (collocation.hpp): its nodal rows
+//   F = (y_b − y_a)/h − Σ_j b_j f_j
+// and its stage rows G_k = Z_k − (1 − c_k) y_a − c_k y_b − h Σ_j ã_kj f_j, from the slopes at its
+// ends (fa, fb = fa + n) and at its interior stages (FZ).
+template <class Size>
+void interval_residual(Size size, const Tableau& t, double h, const double* __restrict ya,
+                       const double* __restrict fa, const double* __restrict FZ,
+                       const double* __restrict Z, double* __restrict F, double* __restrict G) {
+  const int n = size.n, m = size.m, s = t.s;
+  const double* yb = ya + n;
+  const double* fb = fa + n;
+  for (int c = 0; c < n; ++c) {
+    double sum = t.b[0] * fa[c] + t.b[s - 1] * fb[c];
+    for (int kk = 0; kk < m; ++kk) sum += t.b[kk + 1] * FZ[kk * n + c];
+    F[c] = (yb[c] - ya[c]) / h - sum;
+  }
+  for (int kk = 0; kk < m; ++kk) {
+    const int j = kk + 1;
+    const double cj = t.c[j];
+    for (int c = 0; c < n; ++c) {
+      double sum = t.at(j, 0) * fa[c] + t.at(j, s - 1) * fb[c];
+      for (int ll = 0; ll < m; ++ll) sum += t.at(j, ll + 1) * FZ[ll * n + c];
+      G[kk * n + c] = Z[kk * n + c] - (1 - cj) * ya[c] - cj * yb[c] - h * sum;
+    }
+  }
+}
+
 // For stage right-hand sides g (block): w = M⁻¹ g into w, and Σ_k b_k J_k w_k added to row (n):
 // the stage rows eliminated from the interval's rows of F.
 template <class Size>
