@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -265,26 +266,21 @@ Solution Collocation::solution(std::span<const double> u) {
                   std::move(slopes));
 }
 
-double interval_residual(const Problem& problem, const Solution& solution, int i) {
-  const int n = solution.components();
+namespace {
+
+// interval_residual for n components and s stages, compile-time constants or run-time values.
+template <class Components, class Stages>
+double interval_residual_sized(Components n, Stages s, const Problem& problem,
+                               const Solution& solution, int i, double* work) {
   const Scheme& scheme = solution.scheme();
   const auto& t = scheme.sample_points();
   const auto& w = scheme.sample_weights();
   const auto& mesh = solution.mesh();
-  constexpr int most = 16;  // components on the stack; larger systems allocate
-  double small[4 * most];
-  std::vector<double> large;
-  double* work = small;
-  if (n > most) {
-    large.resize(4 * n);
-    work = large.data();
-  }
   const std::span<double> y(work, n), dy(work + n, n), f(work + 2 * n, n), sum(work + 3 * n, n);
   const double h = mesh[i + 1] - mesh[i];
-  const int s = scheme.stages();
   const double* node = solution.node(i).data();
   const double* slopes = solution.slopes(i);
-  std::fill(sum.begin(), sum.end(), 0.0);
+  for (int c = 0; c < n; ++c) sum[c] = 0.0;
   for (std::size_t q = 0; q < t.size(); ++q) {
     const double x = mesh[i] + t[q] * h;
     // u and u' from the collocation polynomial, with the bases at the sample points precomputed
@@ -308,6 +304,31 @@ double interval_residual(const Problem& problem, const Solution& solution, int i
   double worst = 0.0;
   for (int c = 0; c < n; ++c) worst = std::max(worst, std::sqrt(sum[c]));
   return std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
+}
+
+template <int V>
+using Count = std::integral_constant<int, V>;
+
+}  // namespace
+
+double interval_residual(const Problem& problem, const Solution& solution, int i) {
+  const int n = solution.components(), s = solution.scheme().stages();
+  constexpr int most = 16;  // components on the stack; larger systems allocate
+  double small[4 * most];
+  std::vector<double> large;
+  double* work = small;
+  if (n > most) {
+    large.resize(4 * static_cast<std::size_t>(n));
+    work = large.data();
+  }
+  // the conduction problem (4 components) at orders 4, 6 and 8
+  if (n == 4 && s == 3)
+    return interval_residual_sized(Count<4>{}, Count<3>{}, problem, solution, i, work);
+  if (n == 4 && s == 4)
+    return interval_residual_sized(Count<4>{}, Count<4>{}, problem, solution, i, work);
+  if (n == 4 && s == 5)
+    return interval_residual_sized(Count<4>{}, Count<5>{}, problem, solution, i, work);
+  return interval_residual_sized(n, s, problem, solution, i, work);
 }
 
 std::vector<double> residual_indicator(const Problem& problem, const Solution& solution) {
