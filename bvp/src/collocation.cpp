@@ -174,11 +174,15 @@ bool Collocation::factor(std::span<const double> u) {
           node_J_.data() + (i + 1) * n * n, stage_J_.data() + at * block * n,
           stage_lu_.data() + at * block * block, stage_pivots_.data() + at * block,
           sensitivity_.data() + at * block * 2 * n, stage_bJ_.data() + at * block * n, Da, Db);
-      const long row0 = k_ + i * n;
-      for (int p = 0; p < n; ++p) {
-        for (int q = 0; q < n; ++q) {
-          J(row0 + p, i * n + q) = Da[p * n + q];
-          J(row0 + p, (i + 1) * n + q) = Db[p * n + q];
+      // the interval's rows of the band: its columns are consecutive there (column storage)
+      const int w = size.n;  // n, at compile time for the common sizes
+      const long row0 = k_ + i * w;
+      for (int q = 0; q < w; ++q) {
+        double* a = &J(row0, i * w + q);
+        double* b = &J(row0, (i + 1) * w + q);
+        for (int p = 0; p < w; ++p) {
+          a[p] = Da[p * w + q];
+          b[p] = Db[p * w + q];
         }
       }
     }
