@@ -4,13 +4,13 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <type_traits>
 
 #include <fmt/format.h>
 
 #include "band_lu.hpp"
 #include "condensation.hpp"
 #include "knudsen/common/error.hpp"
+#include "sizes.hpp"
 
 namespace knudsen::bvp {
 
@@ -26,6 +26,18 @@ bool all_finite(std::span<const double> v) {
 // The condensed nodal system: left conditions first and right ones last make it banded.
 detail::BandShape band_shape(int n, int k, int N) {
   return {static_cast<long>(n) * (N + 1), k + n - 1, 2 * n - 1 - k};
+}
+
+detail::Tableau tableau_of(const Scheme& scheme) {
+  detail::Tableau t;
+  t.s = scheme.stages();
+  t.explicit_stages = scheme.explicit_stages();
+  for (int j = 0; j < t.s; ++j) {
+    t.c[j] = scheme.c(j);
+    t.b[j] = scheme.b(j);
+    for (int k = 0; k < t.s; ++k) t.a_tilde[j * t.s + k] = scheme.a_tilde(j, k);
+  }
+  return t;
 }
 
 }  // namespace
@@ -71,10 +83,6 @@ Collocation::Collocation(const Problem& problem, const Scheme& scheme, std::vect
   long* next_long = longs_.get();
   band_pivots_.carve(next_long, (N + 1) * n);
 }
-
-namespace {
-detail::Tableau tableau_of(const Scheme& scheme);
-}  // namespace
 
 bool Collocation::same_as_last(std::span<const double> u) const {
   return last_valid_ && std::memcmp(u.data(), last_u_.data(), u.size() * sizeof(double)) == 0;
@@ -129,22 +137,6 @@ bool Collocation::residual(std::span<const double> u, std::span<double> F) {
   last_valid_ = true;
   return true;
 }
-
-namespace {
-
-detail::Tableau tableau_of(const Scheme& scheme) {
-  detail::Tableau t;
-  t.s = scheme.stages();
-  t.explicit_stages = scheme.explicit_stages();
-  for (int j = 0; j < t.s; ++j) {
-    t.c[j] = scheme.c(j);
-    t.b[j] = scheme.b(j);
-    for (int k = 0; k < t.s; ++k) t.a_tilde[j * t.s + k] = scheme.a_tilde(j, k);
-  }
-  return t;
-}
-
-}  // namespace
 
 bool Collocation::factor(std::span<const double> u) {
   if (!same_as_last(u) && !residual(u, work_)) return false;
@@ -310,9 +302,6 @@ double interval_residual_sized(Components n, Stages s, const Problem& problem,
   return std::isfinite(worst) ? worst : std::numeric_limits<double>::infinity();
 }
 
-template <int V>
-using Count = std::integral_constant<int, V>;
-
 }  // namespace
 
 double interval_residual(const Problem& problem, const Solution& solution, int i) {
@@ -325,14 +314,9 @@ double interval_residual(const Problem& problem, const Solution& solution, int i
     large.resize(4 * static_cast<std::size_t>(n));
     work = large.data();
   }
-  // the conduction problem (4 components) at orders 4, 6 and 8
-  if (n == 4 && s == 3)
-    return interval_residual_sized(Count<4>{}, Count<3>{}, problem, solution, i, work);
-  if (n == 4 && s == 4)
-    return interval_residual_sized(Count<4>{}, Count<4>{}, problem, solution, i, work);
-  if (n == 4 && s == 5)
-    return interval_residual_sized(Count<4>{}, Count<5>{}, problem, solution, i, work);
-  return interval_residual_sized(n, s, problem, solution, i, work);
+  return detail::with_sizes(n, s, [&](auto components, auto stages) {
+    return interval_residual_sized(components, stages, problem, solution, i, work);
+  });
 }
 
 std::vector<double> residual_indicator(const Problem& problem, const Solution& solution) {

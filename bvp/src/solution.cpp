@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <type_traits>
+
+#include "sizes.hpp"
 
 namespace knudsen::bvp {
 
@@ -56,9 +57,6 @@ void interpolate(Components n, Stages s, const double* __restrict f, const doubl
   }
 }
 
-template <int V>
-using Count = std::integral_constant<int, V>;
-
 }  // namespace
 
 void Solution::evaluate_in(int i, std::span<const double> w, std::span<double> y) const {
@@ -66,11 +64,9 @@ void Solution::evaluate_in(int i, std::span<const double> w, std::span<double> y
   const double h = mesh_[i + 1] - mesh_[i];
   const double* f = slopes_.data() + std::size_t(i) * s * n;
   const double* node = nodes_.data() + std::size_t(i) * n;
-  // the conduction problem (4 components) at orders 4, 6 and 8
-  if (n == 4 && s == 3) return interpolate(Count<4>{}, Count<3>{}, f, node, w.data(), h, y.data());
-  if (n == 4 && s == 4) return interpolate(Count<4>{}, Count<4>{}, f, node, w.data(), h, y.data());
-  if (n == 4 && s == 5) return interpolate(Count<4>{}, Count<5>{}, f, node, w.data(), h, y.data());
-  interpolate(n, s, f, node, w.data(), h, y.data());
+  detail::with_sizes(n, s, [&](auto components, auto stages) {
+    interpolate(components, stages, f, node, w.data(), h, y.data());
+  });
 }
 
 void Solution::derivative(double x, std::span<double> dy) const {
