@@ -87,17 +87,21 @@ inline void backward_column(const double* a, double* b, long k, Ld ld, Smu smu, 
   for (long i = 0; i < above; ++i) b[k - above + i] -= column[i] * t;
 }
 
+// smu + ml + 1, at compile time when both are.
+template <class Lower, class Smu>
+inline auto leading_dimension(Lower ml, Smu smu) {
+  if constexpr (std::is_same_v<Lower, long>) {
+    return smu + ml + 1;
+  } else {
+    return Width<Smu::value + Lower::value + 1>{};
+  }
+}
+
 // The whole factorisation and solve, with compile-time widths where a step reaches them.
 template <class Lower, class Smu>
 inline bool band_factor_with(const BandShape& shape, double* a, long* pivots, Lower ml, Smu smu) {
   const long n = shape.size;
-  const auto ld = [&] {
-    if constexpr (std::is_same_v<Lower, long>) {
-      return smu + ml + 1;
-    } else {
-      return Width<Smu::value + Lower::value + 1>{};
-    }
-  }();
+  const auto ld = leading_dimension(ml, smu);
   long k = 0;
   for (; k + smu < n; ++k) {  // full width: k + ml and k + smu both within the matrix
     if (!eliminate_column(a, pivots, k, ld, smu, ml, smu)) return false;
@@ -116,13 +120,7 @@ template <class Lower, class Smu>
 inline void band_solve_with(const BandShape& shape, const double* a, const long* pivots, double* b,
                             Lower ml, Smu smu) {
   const long n = shape.size;
-  const auto ld = [&] {
-    if constexpr (std::is_same_v<Lower, long>) {
-      return smu + ml + 1;
-    } else {
-      return Width<Smu::value + Lower::value + 1>{};
-    }
-  }();
+  const auto ld = leading_dimension(ml, smu);
   long k = 0;
   for (; k + ml < n; ++k) forward_column(a, pivots, b, k, ld, smu, ml);
   for (; k < n; ++k) {
