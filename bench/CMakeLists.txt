@@ -32,3 +32,7 @@ target_link_libraries(knudsen_conduction_capi PRIVATE knudsen::conduction knudse
 # One conduction solve repeated, for callgrind profiles of where a small solve's time goes.
 add_executable(bvp_repeat bvp_repeat.cpp)
 target_link_libraries(bvp_repeat PRIVATE knudsen::conduction knudsen_warnings)
+
+# The core's clock rate (a chain of dependent adds), to turn timings into cycles in docs/md.md.
+add_executable(clock_rate clock_rate.cpp)
+target_link_libraries(clock_rate PRIVATE knudsen_warnings)
