@@ -100,11 +100,11 @@ def bvp_section(args, out):
         r.update(case=case, order=order, tol=tol)
         cases.setdefault(case, []).append(r)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    markers = {4: "o", 6: "s", 8: "^"}
+    markers = {4: "o", 6: "s", 8: "^", 10: "D"}
     colours = {}
     for case, rs in sorted(cases.items()):
         colour = colours.setdefault(case, f"C{len(colours)}")
-        for order in (4, 6, 8):
+        for order in (4, 6, 8, 10):
             sel = sorted((r for r in rs if r["order"] == order and r["ok"]), key=lambda r: r["time_ms"])
             if sel:
                 axes[0].loglog([r["time_ms"] for r in sel], [max(r["error"], 1e-16) for r in sel],
@@ -116,7 +116,7 @@ def bvp_section(args, out):
     axes[0].set_xlabel("wall time (ms)")
     axes[0].set_ylabel("true error (max relative, T and ν)")
     axes[0].legend(fontsize=6)
-    axes[0].set_title("BVP: error vs time (○ order 4, □ 6, △ 8)", fontsize=9)
+    axes[0].set_title("BVP: error vs time (○ order 4, □ 6, △ 8, ◇ 10)", fontsize=9)
     lo, hi = 1e-15, 1e-2
     axes[1].plot([lo, hi], [lo, hi], "k--", linewidth=0.8)
     axes[1].set_xlabel("true error")

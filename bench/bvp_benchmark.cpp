@@ -146,7 +146,7 @@ void shoot(benchmark::State& state, const Case& c, double tol) {
 
 const bool registered = [] {
   for (const Case& c : cases()) {
-    for (int order : {4, 6, 8}) {
+    for (int order : {4, 6, 8, 10}) {
       for (double tol : {1e-3, 1e-6, 1e-9}) {
         benchmark::RegisterBenchmark(
             fmt::format("{}/order{}/tol{:.0e}", c.name, order, tol).c_str(),

@@ -52,7 +52,7 @@ CASES = [  # name, theory, nu_bar, e, ratio, L/d  (as in bench/bvp_benchmark.cpp
     ("hard-ratio100/garzo-dufty", "garzo-dufty", 0.1, 0.9, 100.0, 35.0),
 ]
 TOLERANCES = [1e-3, 1e-6, 1e-9]
-ORDERS = [4, 6, 8]
+ORDERS = [4, 6, 8, 10]
 SAMPLES = 2001
 
 
@@ -288,14 +288,27 @@ def median_rows(rounds):
     return merged
 
 
-def speedups(knudsen_rounds, peer_rounds):
-    """Per (case, tol): the ratio of the peer's time to knudsen's (order 6) within each round;
-    their median, least and largest."""
+def fastest_orders(knudsen):
+    """Per (case, tol): the order whose median time over the rounds is the least (converged)."""
+    fastest = {}
+    for (name, order, tol), row in knudsen.items():
+        best = fastest.get((name, tol))
+        if row["ok"] and (best is None or row["time_us"] < knudsen[(name, best, tol)]["time_us"]):
+            fastest[(name, tol)] = order
+    return fastest
+
+
+def speedups(knudsen_rounds, peer_rounds, order_of):
+    """Per (case, tol): the ratio of the peer's time to knudsen's at the order order_of(case, tol)
+    within each round; their median, least and largest."""
     result = {}
     for key in peer_rounds[0]:
         ratios = []
+        order = order_of(key)
+        if order is None:
+            continue
         for ours, theirs in zip(knudsen_rounds, peer_rounds):
-            mine, peer = ours.get((key[0], 6, key[1])), theirs.get(key)
+            mine, peer = ours.get((key[0], order, key[1])), theirs.get(key)
             if mine and peer and mine["ok"] and peer["ok"]:
                 ratios.append(peer["time_us"] / mine["time_us"])
         if ratios:
@@ -307,7 +320,7 @@ def format_time(us):
     return f"{us / 1000:.2f} ms" if us >= 1000 else f"{us:.0f} µs"
 
 
-def write_table(path, knudsen, scipy, scipy_numpy, ratios, command, rounds, load):
+def write_table(path, knudsen, scipy, scipy_numpy, ratios, fastest, command, rounds, load):
     lines = [
         "# knudsen bvp against scipy.integrate.solve_bvp",
         "",
@@ -321,13 +334,15 @@ def write_table(path, knudsen, scipy, scipy_numpy, ratios, command, rounds, load
         "error of T and ν over 2001 points against knudsen at tol 1e-11, order 8. *scipy*: "
         "solve_bvp calling knudsen's compiled right-hand side and Jacobian; *scipy, numpy f*: "
         "solve_bvp with the case's closure (Jenkins or Garzó–Dufty) written in numpy and no "
-        "Jacobian. *speed-up*: scipy's time over knudsen's (order 6) at the same tolerance within "
-        "a round, the median over the rounds (in brackets the least and the largest), for each "
-        "scipy column.",
+        "Jacobian. *speed-up*: scipy's time over knudsen's at the same tolerance within a round, "
+        "the median over the rounds (in brackets the least and the largest), for each scipy "
+        "column: against knudsen's default order 6, and against its fastest order for that case "
+        "and tolerance (the order of least median time, named).",
         "",
-        "| case | tol | knudsen order 4 | knudsen order 6 | knudsen order 8 | scipy | "
-        "speed-up | scipy, numpy f | speed-up |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| case | tol | " + " | ".join(f"knudsen order {order}" for order in ORDERS) +
+        " | scipy | speed-up, order 6 | speed-up, fastest order | scipy, numpy f | "
+        "speed-up, order 6 | speed-up, fastest order |",
+        "|---|---|" + "---|" * len(ORDERS) + "---|---|---|---|---|---|",
     ]
 
     def cell(row):
@@ -339,16 +354,19 @@ def write_table(path, knudsen, scipy, scipy_numpy, ratios, command, rounds, load
         for tol in TOLERANCES:
             ours = [knudsen.get((case[0], order, tol)) for order in ORDERS]
             row = f"| {case[0]} | {tol:.0e} | " + " | ".join(cell(r) for r in ours)
-            for peer, ratio in zip((scipy, scipy_numpy), ratios):
+            for peer, (at_six, at_fastest) in zip((scipy, scipy_numpy), ratios):
                 theirs = peer.get((case[0], tol))
                 if theirs is None:
-                    row += " | — | —"
+                    row += " | — | — | —"
                     continue
-                speedup = "—"
-                if (case[0], tol) in ratio:
-                    middle, least, largest = ratio[(case[0], tol)]
-                    speedup = f"{middle:.0f}× ({least:.0f}–{largest:.0f})"
-                row += f" | {cell(theirs)} | {speedup}"
+                row += f" | {cell(theirs)}"
+                for ratio, label in ((at_six, ""),
+                                     (at_fastest, f" at order {fastest.get((case[0], tol))}")):
+                    speedup = "—"
+                    if (case[0], tol) in ratio:
+                        middle, least, largest = ratio[(case[0], tol)]
+                        speedup = f"{middle:.0f}× ({least:.0f}–{largest:.0f}){label}"
+                    row += f" | {speedup}"
             lines.append(row + " |")
     lines.append("")
     with open(path, "w") as out:
@@ -360,7 +378,8 @@ def plot(path, knudsen, scipy, scipy_numpy):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     figure, axes = plt.subplots(2, 3, figsize=(15, 9), sharex=False)
-    styles = {4: ("o-", "tab:blue"), 6: ("s-", "tab:green"), 8: ("^-", "tab:purple")}
+    styles = {4: ("o-", "tab:blue"), 6: ("s-", "tab:green"), 8: ("^-", "tab:purple"),
+              10: ("P-", "tab:brown")}
     for axis, case in zip(axes.flat, CASES):
         for order in ORDERS:
             points = [knudsen[(case[0], order, tol)] for tol in TOLERANCES
@@ -449,10 +468,13 @@ def main():
         return
     load = (load_at_start, os.getloadavg()[0])
     knudsen = median_rows(knudsen_rounds)
-    ratios = (speedups(knudsen_rounds, scipy_rounds), speedups(knudsen_rounds, numpy_rounds))
+    fastest = fastest_orders(knudsen)
+    ratios = tuple((speedups(knudsen_rounds, peer, lambda key: 6),
+                    speedups(knudsen_rounds, peer, fastest.get))
+                   for peer in (scipy_rounds, numpy_rounds))
     os.makedirs(args.docs, exist_ok=True)
     write_table(os.path.join(args.docs, "bvp-benchmark.md"), knudsen, scipy, scipy_numpy, ratios,
-                command, args.rounds, load)
+                fastest, command, args.rounds, load)
     plot(os.path.join(args.docs, "bvp-accuracy-vs-time.png"), knudsen, scipy, scipy_numpy)
     with open(os.path.join(work, "results.json"), "w") as out:
         json.dump({"rounds": args.rounds,

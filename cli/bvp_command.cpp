@@ -105,8 +105,8 @@ bvp::SolverOptions solver_options(const BvpOptions& options) {
   if (!(options.tol > 0.0) || !std::isfinite(options.tol)) {
     throw InputError(fmt::format("--tol must be positive, got {}", options.tol));
   }
-  if (options.order != 4 && options.order != 6 && options.order != 8) {
-    throw InputError(fmt::format("--order must be 4, 6 or 8, got {}", options.order));
+  if (options.order != 4 && options.order != 6 && options.order != 8 && options.order != 10) {
+    throw InputError(fmt::format("--order must be 4, 6, 8 or 10, got {}", options.order));
   }
   if (options.points != 0 && options.points < 2) {
     throw InputError(fmt::format("--points must be at least 2, got {}", options.points));
@@ -290,7 +290,7 @@ const bool registered = register_command(
                       "Tolerance on the collocation residual and on the error estimate")
            ->capture_default_str();
        app.add_option("--order", options->order,
-                      "Order of the Lobatto IIIA scheme: 4 (as bvp4c), 6 or 8")
+                      "Order of the Lobatto IIIA scheme: 4 (as bvp4c), 6, 8 or 10")
            ->capture_default_str();
        app.add_option("--points", options->points,
                       "Write N uniform points from x = 0 to 1 (the collocation polynomial) "

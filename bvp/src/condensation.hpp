@@ -259,7 +259,7 @@ void expand_interval(Size size, const double* __restrict S, const double* __rest
   }
 }
 
-// Calls f(Fixed<n, m>{}) for the common sizes (n ≤ 4 or 6 or 8 components, 1–3 interior stages)
+// Calls f(Fixed<n, m>{}) for the common sizes (n ≤ 4 or 6 or 8 components, 1–4 interior stages)
 // and f(Dynamic{n, m}) otherwise.
 template <int N, class F>
 bool with_stages(int m, F& f) {
@@ -272,6 +272,9 @@ bool with_stages(int m, F& f) {
       return true;
     case 3:
       f(Fixed<N, 3>{});
+      return true;
+    case 4:
+      f(Fixed<N, 4>{});
       return true;
     default:
       return false;

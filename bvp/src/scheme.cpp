@@ -158,7 +158,7 @@ Scheme::Scheme(int stages) : stages_(stages) {
 }
 
 const Scheme& Scheme::of_order(int order) {
-  static const Scheme order4(3), order6(4), order8(5);
+  static const Scheme order4(3), order6(4), order8(5), order10(6);  // s stages: order 2s − 2
   switch (order) {
     case 4:
       return order4;
@@ -166,9 +166,11 @@ const Scheme& Scheme::of_order(int order) {
       return order6;
     case 8:
       return order8;
+    case 10:
+      return order10;
     default:
       throw InputError(
-          fmt::format("order must be 4, 6 or 8 (Lobatto IIIA with 3, 4 or 5 stages), "
+          fmt::format("order must be 4, 6, 8 or 10 (Lobatto IIIA with 3, 4, 5 or 6 stages), "
                       "got {}",
                       order));
   }

@@ -150,21 +150,27 @@ TEST_CASE("T_H/T_C = 1, e < 1: T is symmetric with its minimum at x = L/2; mass 
 }
 
 TEST_CASE("profiles converge at the scheme's order under uniform mesh refinement") {
-  // Fig. 8a's case on uniform meshes of 8, 16, 32 intervals: the differences between successive
-  // meshes at the coarse nodes fall by 2^p.
+  // Fig. 8a's case on uniform meshes halved in turn: the differences between successive meshes at
+  // the coarse nodes fall by 2^p. The meshes are the finest whose differences stay well above
+  // rounding: 8, 16, 32 intervals at orders 4 and 6, 4, 8, 16 at order 8 (the last difference
+  // 5e-10), and 2 to 16 at order 10, whose rate is taken over the three halvings: step by step it
+  // is still pre-asymptotic there (9.3, 11.3, then 4.6 at 4e-14, rounding), over 2 to 16 10.3.
   const Parameters p = case_of("garzo-dufty", 0.15, 0.99, 1.0, 35);
   const conduction::ConductionProblem problem(p);
   const auto reference = conduction::solve(p, tolerance(1e-10));
-  for (int order : {4, 6}) {
+  for (int order : {4, 6, 8, 10}) {
     CAPTURE(order);
+    const std::vector<int> meshes = order <= 6   ? std::vector<int>{8, 16, 32}
+                                    : order == 8 ? std::vector<int>{4, 8, 16}
+                                                 : std::vector<int>{2, 4, 8, 16};
     std::vector<bvp::Solution> solutions;
-    for (int N : {8, 16, 32}) {
+    for (int N : meshes) {
       bvp::Guess guess = bvp::guess_from(reference.solution);
       guess.mesh = bvp::uniform_mesh(0.0, 1.0, N);
       solutions.push_back(bvp::solve_on_mesh(problem, guess, tolerance(1e-12, order)));
     }
     std::vector<double> differences;
-    for (int k = 0; k < 2; ++k) {
+    for (std::size_t k = 0; k + 1 < solutions.size(); ++k) {
       double worst = 0.0;
       for (int i = 0; i <= solutions[k].intervals(); ++i) {
         for (int c = 0; c < 4; ++c) {
@@ -174,7 +180,8 @@ TEST_CASE("profiles converge at the scheme's order under uniform mesh refinement
       }
       differences.push_back(worst);
     }
-    CHECK(std::log2(differences[0] / differences[1]) ==
+    const double halvings = static_cast<double>(differences.size() - 1);
+    CHECK(std::log2(differences.front() / differences.back()) / halvings ==
           doctest::Approx(order).epsilon(0.5 / order));
   }
 }
@@ -299,7 +306,7 @@ TEST_CASE("a Newton solve that starts at its answer factors its own Jacobian (no
   // call's Jacobians, on another system of the same size, whose factorisation was used: a crash
   // (SIGSEGV) or a wrong correction. Every order and both theories, at the tolerances around it.
   for (const char* theory : {"jenkins", "garzo-dufty"}) {
-    for (int order : {4, 6, 8}) {
+    for (int order : {4, 6, 8, 10}) {
       for (double tol : {3e-2, 1e-2, 3e-3}) {
         const Parameters p = case_of(theory, 0.15, 0.99, 1.0, 35);
         CAPTURE(theory);

@@ -13,7 +13,7 @@ using namespace knudsen;
 using knudsen::bvp::Scheme;
 
 TEST_CASE("Lobatto IIIA tableaux satisfy the collocation and quadrature conditions") {
-  for (int order : {4, 6, 8}) {
+  for (int order : {4, 6, 8, 10}) {
     CAPTURE(order);
     const Scheme& scheme = Scheme::of_order(order);
     const int s = scheme.stages();
@@ -57,7 +57,7 @@ TEST_CASE("Lobatto IIIA tableaux satisfy the collocation and quadrature conditio
   }
 }
 
-TEST_CASE("order 4 is bvp4c's Simpson scheme with an explicit midpoint; orders 6, 8 are implicit") {
+TEST_CASE("order 4 is bvp4c's Simpson scheme with an explicit midpoint; orders 6-10 are implicit") {
   const Scheme& four = Scheme::of_order(4);
   CHECK(four.c(1) == doctest::Approx(0.5));
   CHECK(four.b(0) == doctest::Approx(1.0 / 6));
@@ -70,7 +70,9 @@ TEST_CASE("order 4 is bvp4c's Simpson scheme with an explicit midpoint; orders 6
   CHECK(six.c(1) == doctest::Approx((5 - std::sqrt(5.0)) / 10).epsilon(1e-15));
   CHECK_FALSE(six.explicit_stages());
   CHECK_FALSE(Scheme::of_order(8).explicit_stages());
+  CHECK_FALSE(Scheme::of_order(10).explicit_stages());
   CHECK_THROWS_AS(Scheme::of_order(5), InputError);
+  CHECK_THROWS_AS(Scheme::of_order(12), InputError);
 }
 
 TEST_CASE("adapt_mesh refines where the indicator exceeds the tolerance and coarsens far below") {

@@ -58,7 +58,7 @@ void check_bounded(const StandardProblem& p, const bvp::Solution& s, double tol)
 
 TEST_CASE("linear singular-perturbation problems T1, T2, T4, T6, T9 at eps = 1e-2 ... 1e-4") {
   constexpr double tol = 1e-6;
-  for (int order : {4, 6, 8}) {
+  for (int order : {4, 6, 8, 10}) {
     for (double eps : {1e-2, 1e-3, 1e-4}) {
       for (const StandardProblem& p : {testing::t1(eps), testing::t2(eps), testing::t4(eps),
                                        testing::t6(eps), testing::t9(eps)}) {
@@ -80,7 +80,7 @@ TEST_CASE("thin boundary layers: eps y'' = y' (T2) at eps = 1e-5 and 1e-6") {
 }
 
 TEST_CASE("nonlinear T21 at eps = 1e-2 ... 1e-4, and T9 where a residual test alone is fooled") {
-  for (int order : {4, 6, 8}) {
+  for (int order : {4, 6, 8, 10}) {
     for (double eps : {1e-2, 1e-3, 1e-4}) {
       CAPTURE(order);
       CAPTURE(eps);
@@ -102,7 +102,7 @@ TEST_CASE("the corner layer T20: directly at eps = 1e-2, by continuation in eps 
         return testing::t20(std::pow(10.0, lambda)).problem;
       },
       [](double lambda) { return "eps = " + std::to_string(std::pow(10.0, lambda)); }};
-  for (int order : {4, 6, 8}) {
+  for (int order : {4, 6, 8, 10}) {
     CAPTURE(order);
     bvp::SolverOptions options;
     options.order = order;
@@ -122,7 +122,7 @@ TEST_CASE("Bratu's problem: both solutions at lambda = 1, from different guesses
   // exact: y(½) = 2 ln cosh(θ/4), θ = 1.5171645990507544 (lower), 10.938702772122107 (upper)
   const StandardProblem lower = testing::bratu(1.0, 1.5171645990507544, 0.0);
   const StandardProblem upper = testing::bratu(1.0, 10.938702772122107, 4.0);
-  for (int order : {4, 6, 8}) {
+  for (int order : {4, 6, 8, 10}) {
     CAPTURE(order);
     const bvp::Solution low = solve(lower, order, 1e-8);
     check_bounded(lower, low, 1e-8);
@@ -140,7 +140,7 @@ TEST_CASE("Troesch's problem at mu = 5 and 10 from a straight line") {
   // y'(0) from the literature (solver-lessons.md)
   for (auto [mu, slope] :
        {std::pair{5.0, 0.0457504614063187}, std::pair{10.0, 3.58337784630814e-4}}) {
-    for (int order : {4, 6, 8}) {
+    for (int order : {4, 6, 8, 10}) {
       CAPTURE(mu);
       CAPTURE(order);
       const StandardProblem p = testing::troesch(mu);
@@ -157,13 +157,18 @@ TEST_CASE("on uniform meshes the nodal error falls at the scheme's order") {
   // meshes; the observed order log2(e_N / e_2N) must be within 0.35 of 2s − 2.
   for (const StandardProblem& p :
        {testing::bratu(1.0, 1.5171645990507544, 0.0), testing::t1(0.1)}) {
-    for (int order : {4, 6, 8}) {
+    for (int order : {4, 6, 8, 10}) {
       CAPTURE(p.name);
       CAPTURE(order);
+      // At order 10 the lower Bratu solution is too smooth for this: its nodal error reaches
+      // rounding (6e-15 at N = 4) while the observed order is still above its limit (10.7 from
+      // N = 1 to 2, 10.4 from 2 to 4). T1 shows the order from N = 1 (10.2, then 10.1).
+      if (order == 10 && p.name == "Bratu") continue;
       bvp::SolverOptions options;
       options.order = order;
       options.tolerance = 1e-10;
-      const int first = order == 8 ? 2 : 4;
+      // the coarsest meshes whose errors stay well above rounding at the finest (4 × first)
+      const int first = order == 10 ? 1 : order == 8 ? 2 : 4;
       std::vector<double> errors;
       for (int N = first; N <= 4 * first; N *= 2) {
         const bvp::Solution s =

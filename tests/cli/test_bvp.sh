@@ -72,7 +72,7 @@ expect_error "--e (coefficient of restitution) must be in (0, 1], got 0" --theor
 expect_error "--ratio (T_H/T_C) must be positive, got -1" --theory jenkins --nu-bar 0.1 --e 0.9 --ratio -1 --L-over-d 35
 expect_error "--L-over-d must be greater than 1, got 1" --theory jenkins --nu-bar 0.1 --e 0.9 --ratio 2 --L-over-d 1
 expect_error "--tol must be positive, got 0" "${ok[@]}" --nu-bar 0.1 --tol 0
-expect_error "--order must be 4, 6 or 8, got 5" "${ok[@]}" --nu-bar 0.1 --order 5
+expect_error "--order must be 4, 6, 8 or 10, got 5" "${ok[@]}" --nu-bar 0.1 --order 5
 expect_error "--points must be at least 2" "${ok[@]}" --nu-bar 0.1 --points 1
 expect_error "unknown theory 'jenkin'; valid names: garzo-dufty, jenkins (did you mean 'jenkins'?)" --theory jenkin --nu-bar 0.1 --e 0.9 --ratio 2 --L-over-d 35
 expect_error "unknown radial distribution function 'cs'" "${ok[@]}" --nu-bar 0.1 --g0 cs

@@ -41,7 +41,7 @@
 namespace knudsen::bvp {
 
 struct SolverOptions {
-  int order = 6;                  // 4, 6 or 8 (Lobatto IIIA with 3, 4, 5 stages)
+  int order = 6;                  // 4, 6, 8 or 10 (Lobatto IIIA with 3, 4, 5, 6 stages)
   double tolerance = 1e-6;        // on the returned solution's residual and error estimate
   bool estimate_error = true;     // step 3 above; without it the error estimate is not computed
   bool refine_on_failure = true;  // the 4× and 16× retries of step 1 (continuation turns them off)
