@@ -19,9 +19,10 @@ knudsen's own errors against the same reference). knudsen's times come from benc
 Benchmark), scipy's from time.perf_counter (the median of --repetitions solves).
 
 The machine is shared and its speed drifts by up to 2x over minutes, so the two are timed in
-interleaved rounds: each round runs bench_bvp once over every case, then scipy over every case.
-The table gives the median over the rounds of each time, and for the speed-up the median (and
-the range) over the rounds of the ratio within a round, which a drift between rounds leaves alone.
+interleaved rounds: in each round, for every case and tolerance, bench_bvp runs that case at
+every order and then scipy runs it, seconds apart. The table gives the median over the rounds of
+each time, and for the speed-up the median (and the range) over the rounds of the ratio within a
+round, which a drift over minutes leaves alone.
 
     /usr/bin/python3 bench/compare_scipy.py --build build --rounds 5 --repetitions 3
 
@@ -257,11 +258,12 @@ def run_scipy(problem, tol, exact, repetitions, fun=None):
     return row
 
 
-def run_knudsen(build):
-    """One bench_bvp run over every case: the collocation runs only (NAME/orderK/tolT), not
-    its multiple shooting."""
+def run_knudsen(build, name, tol):
+    """One bench_bvp run of one case at one tolerance, every order: the collocation runs only
+    (NAME/orderK/tolT), not its multiple shooting."""
+    pattern = "^" + name.replace(".", "\\.") + f"/order[0-9]+/tol{tol:.0e}$"
     out = subprocess.run([os.path.join(build, "bench", "bench_bvp"), "--benchmark_format=json",
-                          "--benchmark_filter=/order[0-9]+/"],
+                          "--benchmark_filter=" + pattern],
                          check=True, capture_output=True, text=True).stdout
     rows = {}
     for benchmark in json.loads(out)["benchmarks"]:
@@ -328,8 +330,9 @@ def write_table(path, knudsen, scipy, scipy_numpy, ratios, fastest, command, rou
         f"other work; 1-minute load average {load[0]:.2f} at the start of the run and "
         f"{load[1]:.2f} at its end, the run itself counting about 1 — a busy other core "
         "slows scipy more than knudsen and so flatters the ratios, see docs/bvp.md): "
-        f"{rounds} interleaved rounds, each timing knudsen (bench_bvp) and then scipy on every "
-        "case; times are medians over the rounds. Same problem, variables, Jacobian, first guess "
+        f"{rounds} interleaved rounds, each timing, for every case and tolerance in turn, knudsen "
+        "(bench_bvp, every order) and then scipy, seconds apart; times are medians over the "
+        "rounds. Same problem, variables, Jacobian, first guess "
         "and initial mesh for both (see the script's docstring). *error*: the largest relative "
         "error of T and ν over 2001 points against knudsen at tol 1e-11, order 8. *scipy*: "
         "solve_bvp calling knudsen's compiled right-hand side and Jacobian; *scipy, numpy f*: "
@@ -447,11 +450,13 @@ def main():
     load_at_start = os.getloadavg()[0]
     writes_docs = not (args.scipy_only or args.cases)
     for round_index in range(args.rounds):
-        if writes_docs:  # knudsen's times go into the docs only
-            knudsen_rounds.append(run_knudsen(args.build))
-        scipy, scipy_numpy = {}, {}
+        ours, scipy, scipy_numpy = {}, {}, {}
         for case, exact, problem, numpy_closure in cases:
             for tol in TOLERANCES:
+                # knudsen just before scipy on the same case, seconds apart: the machine's speed
+                # drifts over minutes, and a ratio is taken within a (case, tol, round)
+                if writes_docs:  # knudsen's times go into the docs only
+                    ours.update(run_knudsen(args.build, case[0], tol))
                 row = run_scipy(problem, tol, exact, args.repetitions)
                 scipy[(case[0], tol)] = row
                 print(f"round {round_index + 1}: scipy {case[0]} tol {tol:.0e}: {row}",
@@ -460,6 +465,8 @@ def main():
                 scipy_numpy[(case[0], tol)] = row
                 print(f"round {round_index + 1}: scipy+numpy {case[0]} tol {tol:.0e}: {row}",
                       file=sys.stderr)
+        if writes_docs:
+            knudsen_rounds.append(ours)
         scipy_rounds.append(scipy)
         numpy_rounds.append(scipy_numpy)
     scipy, scipy_numpy = median_rows(scipy_rounds), median_rows(numpy_rounds)
