@@ -67,6 +67,7 @@ Solution continuation(const Family& family, double from, double to, const Soluti
   SolverOptions loose = options;
   loose.tolerance = std::max(options.tolerance, settings.intermediate_tolerance);
   loose.estimate_error = false;
+  loose.order = std::min(options.order, settings.intermediate_order);
   loose.refine_on_failure = false;  // a failed step is retried smaller, not on a finer mesh
   loose.max_adaptations = std::min(loose.max_adaptations, settings.corrector_adaptations);
 

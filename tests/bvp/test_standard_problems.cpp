@@ -111,8 +111,18 @@ TEST_CASE("the corner layer T20: directly at eps = 1e-2, by continuation in eps 
         bvp::solve(*start.problem, bvp::guess_from(*start.problem, 10, start.guess), options);
     for (double eps : {1e-3, 1e-4}) {
       CAPTURE(eps);
-      const bvp::Solution s = bvp::continuation(family, -1.0, std::log10(eps), first, options);
+      // the steps before the last at order min(order, 6), the last at the order asked for
+      bvp::ContinuationOptions settings;
+      std::vector<int> step_orders;
+      settings.on_step = [&](double, const bvp::Solution& step) {
+        step_orders.push_back(step.scheme().order());
+      };
+      const bvp::Solution s =
+          bvp::continuation(family, -1.0, std::log10(eps), first, options, settings);
       check_bounded(testing::t20(eps), s, 1e-6);
+      CHECK(s.scheme().order() == order);
+      REQUIRE(!step_orders.empty());
+      for (int step_order : step_orders) CHECK(step_order == std::min(order, 6));
       CHECK(s.statistics.continuation_steps >= 1);
     }
   }
