@@ -31,10 +31,9 @@ struct ContinuationOptions {
   int max_steps = 400;
   double intermediate_tolerance = 1e-3;  // of the corrector solves before λ = to
   // The collocation order of those corrector solves, at most the solve's own (the last solve, at
-  // λ = to, has the solve's order). At their tolerance order 6 is the fastest on the hard cases:
-  // Garzó–Dufty at e = 0.5 takes 2.4 ms at tol 1e-3 with order 6, 7.3 ms with order 10
-  // (docs/bvp-benchmark.md); a continuation to e = 0.5 at order 10 took 6.9–8.4 ms with order-10
-  // correctors and 3.1–4.3 ms with order-6 ones (docs/bvp.md).
+  // λ = to, has the solve's order). At their tolerance order 6 is the fastest: a continuation to
+  // Garzó–Dufty at e = 0.5 (tol 1e-3 … 1e-9) took 6.9–8.4 ms at order 10 with order-10
+  // correctors and 3.1–4.3 ms with order-6 ones (docs/bvp.md, Speed).
   int intermediate_order = 6;
   // Mesh adaptations a corrector solve may take before its step counts as failed (and is retried
   // at half the size). A step that needs more is too long for the layers it moves; without the
