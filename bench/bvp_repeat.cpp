@@ -5,7 +5,9 @@
 //   for n in 1 11; do valgrind --tool=callgrind --callgrind-out-file=cg.$n
 //     build/bench/bvp_repeat jenkins 0.025 0.99 1 35 1e-6 6 $n; done   (one line)
 //
-// Arguments: theory, nu_bar, e, T_H/T_C, L/d, tol, order, repetitions after the warm-up.
+// Arguments: theory, nu_bar, e, T_H/T_C, L/d, tol, order, repetitions after the warm-up, and
+// optionally `residual-only`: residual control alone, as scipy's solve_bvp does (no error
+// estimate, so no solve on the halved mesh; SolverOptions::estimate_error = false).
 
 #include <chrono>
 #include <cstdio>
@@ -16,8 +18,10 @@
 #include "knudsen/bvp/conduction.hpp"
 
 int main(int argc, char** argv) try {
-  if (argc != 9) {
-    std::fprintf(stderr, "usage: %s THEORY NU_BAR E RATIO L_OVER_D TOL ORDER REPETITIONS\n",
+  const bool residual_only = argc == 10 && std::string(argv[9]) == "residual-only";
+  if (argc != 9 && !residual_only) {
+    std::fprintf(stderr,
+                 "usage: %s THEORY NU_BAR E RATIO L_OVER_D TOL ORDER REPETITIONS [residual-only]\n",
                  argv[0]);
     return 2;
   }
@@ -31,6 +35,7 @@ int main(int argc, char** argv) try {
   options.tolerance = std::atof(argv[6]);
   options.order = std::atoi(argv[7]);
   const int repetitions = std::atoi(argv[8]);
+  options.estimate_error = !residual_only;
   auto result = knudsen::conduction::solve(p, options);  // warm-up
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < repetitions; ++k) result = knudsen::conduction::solve(p, options);
