@@ -204,32 +204,42 @@ TEST_CASE("the hard cases converge to verified solutions") {
   }
 }
 
-TEST_CASE("hard cases at orders 8 and 10 (order-6 continuation steps) verify and agree with 6") {
-  // e = 0.5 needs the continuation from the uniform elastic state; its steps before the last run
-  // at order 6 whatever the order asked for (ContinuationOptions::intermediate_order), the last
-  // solve at that order. Each profile is verified independently, and the two orders' nodal
-  // values differ by at most the sum of their error bounds.
+TEST_CASE("orders 8 and 10 (order-6 far phase, order-6 continuation steps) verify, agree with 6") {
+  // Fig. 8a from the elastic profile: at order 10 its far phase on two intervals runs at order 6
+  // (conduction_solve.cpp). Garzó–Dufty at e = 0.5 needs the continuation from the uniform
+  // elastic state; its steps before the last run at order 6 whatever the order asked for
+  // (ContinuationOptions::intermediate_order), the last solve at that order. Each profile is
+  // verified independently, and the two orders' nodal values differ by at most the sum of their
+  // error bounds.
   const double tol = 1e-6;
-  for (const char* theory : {"jenkins", "garzo-dufty"}) {
-    const Parameters p = case_of(theory, 0.1, 0.5, 2, 35);
-    const conduction::Result six = conduction::solve(p, tolerance(tol, 6));
-    for (int order : {8, 10}) {
-      CAPTURE(theory);
-      CAPTURE(order);
-      const conduction::Result other = conduction::solve(p, tolerance(tol, order));
-      CHECK(other.solution.scheme().order() == order);
-      CHECK(other.solution.statistics.continuation_steps >= 1);
-      verify(other, tol);
-      std::vector<double> y(4);
-      double worst = 0.0;
-      for (int i = 0; i <= other.solution.intervals(); ++i) {
-        six.solution.evaluate(other.solution.mesh()[i], y);
-        for (int c = 0; c < 4; ++c) {
-          const double v = other.solution.node(i)[c];
-          worst = std::max(worst, std::abs(v - y[c]) / (1 + std::abs(v)));
+  for (const Parameters& base : {case_of("", 0.15, 0.99, 1, 35), case_of("", 0.1, 0.5, 2, 35)}) {
+    for (const char* theory : {"jenkins", "garzo-dufty"}) {
+      Parameters p = base;
+      p.theory = theory;
+      const conduction::Result six = conduction::solve(p, tolerance(tol, 6));
+      for (int order : {8, 10}) {
+        CAPTURE(conduction::describe(p));
+        CAPTURE(order);
+        const conduction::Result other = conduction::solve(p, tolerance(tol, order));
+        CHECK(other.solution.scheme().order() == order);
+        // the paths this test is for: Fig. 8a from the elastic profile, Garzó–Dufty at e = 0.5 by
+        // continuation (Jenkins there is solved either way: by continuation at order 8, from the
+        // elastic profile at orders 6 and 10)
+        const int steps = other.solution.statistics.continuation_steps;
+        if (p.restitution > 0.9) CHECK(steps == 0);
+        if (p.restitution < 0.9 && p.theory == "garzo-dufty") CHECK(steps >= 1);
+        verify(other, tol);
+        std::vector<double> y(4);
+        double worst = 0.0;
+        for (int i = 0; i <= other.solution.intervals(); ++i) {
+          six.solution.evaluate(other.solution.mesh()[i], y);
+          for (int c = 0; c < 4; ++c) {
+            const double v = other.solution.node(i)[c];
+            worst = std::max(worst, std::abs(v - y[c]) / (1 + std::abs(v)));
+          }
         }
+        CHECK(worst <= 2 * tol);
       }
-      CHECK(worst <= 2 * tol);
     }
   }
 }
