@@ -63,14 +63,15 @@ class GarzoDufty final : public Closure {
     const double c = c_star(e);
     const S n = (6.0 / pi) * nu;                                    // n d³
     const S collisional = 1.0 + (6.0 / 5.0) * (1.0 + e) * nu * g0;  // 1 + (6/5)ν g0 (1 + e)
+    const S kappa_k = kappa_k_star(e, nu, g0);                      // eq 9, in K and in μ_k*
     // eq 8, dT/dx term: K = (75/64) m/(d²√π) √T [κ_k* (1 + (6/5)ν g0(1+e))
     //                                            + (256ν²/(25π)) g0 (1+e)(1 + (7/32)c*)]
-    const S conductivity = (75.0 / (64.0 * sqrt_pi)) * (kappa_k_star(e, nu, g0) * collisional +
-                                                        (256.0 / (25.0 * pi)) * (1.0 + e) *
-                                                            (1.0 + 7.0 / 32.0 * c) * nu * nu * g0);
+    const S conductivity = (75.0 / (64.0 * sqrt_pi)) *
+                           (kappa_k * collisional + (256.0 / (25.0 * pi)) * (1.0 + e) *
+                                                        (1.0 + 7.0 / 32.0 * c) * nu * nu * g0);
     // eq 8, dn/dx term: M = (25/128) m d √π T^{3/2}/ν [μ_k* (1 + (6/5)ν g0(1+e))]
     const S dn_coefficient =
-        (25.0 * sqrt_pi / 128.0) * mu_k_star(e, nu, g0, dg0) * collisional / nu;
+        (25.0 * sqrt_pi / 128.0) * mu_k_star(e, nu, g0, dg0, kappa_k) * collisional / nu;
     // eq 22: γ = 12ν g0/(d√π) (1 − e²)(1 + (3/32)c*) m n T^{3/2}
     const S dissipation = (12.0 / sqrt_pi) * (1.0 - e * e) * (1.0 + 3.0 / 32.0 * c) * nu * g0 * n;
     return {conductivity, dn_coefficient, dissipation};

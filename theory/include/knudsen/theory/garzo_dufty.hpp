@@ -57,18 +57,23 @@ S kappa_k_star(double e, const S& nu, const S& g0) {
 //                 c*]},
 // the kinetic part of the reduced dn/dx coefficient. n ∂ln g0/∂n = ν g0′/g0 (with the 1/g0: an
 // implementation that drops it inflates μ* by 20–26% at ν = 0.15) and n ∂ln p*/∂n = ν p*′/p*.
+// kappa_k is κ_k* = kappa_k_star(e, nu, g0), for a caller that has it already.
 template <class S>
-S mu_k_star(double e, const S& nu, const S& g0, const S& dg0) {
+S mu_k_star(double e, const S& nu, const S& g0, const S& dg0, const S& kappa_k) {
   const double c = c_star(e);
   const S zeta = zeta_star(e, g0);
   const S p = p_star(e, nu, g0);
   const S n_dln_g0 = nu * dg0 / g0;
   const S n_dln_p = nu * dp_star_dnu(e, nu, g0, dg0) / p;
-  const S bracket =
-      (1.0 + n_dln_g0) * zeta * kappa_k_star(e, nu, g0) + (1.0 / 3.0) * c * p * (1.0 + n_dln_p) -
-      (4.0 / 5.0) * (1.0 + e) * (e * (1.0 - e) + 0.25 * (4.0 / 3.0 + e * (1.0 - e)) * c) * nu * g0 *
-          (1.0 + 0.5 * n_dln_g0);
+  const S bracket = (1.0 + n_dln_g0) * zeta * kappa_k + (1.0 / 3.0) * c * p * (1.0 + n_dln_p) -
+                    (4.0 / 5.0) * (1.0 + e) *
+                        (e * (1.0 - e) + 0.25 * (4.0 / 3.0 + e * (1.0 - e)) * c) * nu * g0 *
+                        (1.0 + 0.5 * n_dln_g0);
   return 2.0 * bracket / (2.0 * nu_kappa_star(e, g0) - 3.0 * zeta);
+}
+template <class S>
+S mu_k_star(double e, const S& nu, const S& g0, const S& dg0) {
+  return mu_k_star(e, nu, g0, dg0, kappa_k_star(e, nu, g0));
 }
 
 }  // namespace knudsen::theory::garzo_dufty
