@@ -219,7 +219,7 @@ bvp::SolverOptions first_try_options(const bvp::SolverOptions& options) {
 // third to a half of order 10's, and one solve at the order asked for follows from there (as the
 // steps of a continuation do, ContinuationOptions::intermediate_order). Fig. 8a at order 10: 5
 // iterations at order 10 on 2 intervals and 2 on the 4 intervals next become 5 at order 6, then 1
-// and 1 at order 10, and the solve takes 74 instead of 97 µs (Garzó–Dufty 88 instead of 111). At
+// and 1 at order 10, and the solve takes 74 instead of 97 µs (Garzó–Dufty 86 instead of 111). At
 // order 8 the 8 intervals next still take 2 iterations: measured −27% to +13% over the benchmark
 // cases, so order 8 keeps its own far phase.
 std::optional<bvp::Solution> two_interval_solution(const ConductionProblem& problem,
