@@ -215,9 +215,9 @@ bvp::SolverOptions first_try_options(const bvp::SolverOptions& options) {
 // first guess (Fig. 8a: 6 iterations on 10 intervals become 6 on 2 and 2 on 10). Empty if Newton
 // fails there.
 //
-// Above order 8 the far phase from the elastic profile runs at order 6, whose iterations cost a
-// third to a half of order 10's, and one solve at the order asked for follows from there (as the
-// steps of a continuation do, ContinuationOptions::intermediate_order). Fig. 8a at order 10: 5
+// Above order 8 the far phase from the elastic profile runs at the order of a continuation's
+// intermediate steps (ContinuationOptions::intermediate_order, 6), whose iterations cost a third
+// to a half of order 10's, and one solve at the order asked for follows. Fig. 8a at order 10: 5
 // iterations at order 10 on 2 intervals and 2 on the 4 intervals next become 5 at order 6, then 1
 // and 1 at order 10, and the solve takes 74 instead of 97 µs (Garzó–Dufty 86 instead of 111). At
 // order 8 the 8 intervals next still take 2 iterations: measured −27% to +13% over the benchmark
@@ -231,7 +231,7 @@ std::optional<bvp::Solution> two_interval_solution(const ConductionProblem& prob
   loose.tolerance = 1.0;  // Newton's tolerance is 10⁻³ of it
   if (options.order > 8) {
     bvp::SolverOptions far = loose;
-    far.order = 6;
+    far.order = bvp::ContinuationOptions{}.intermediate_order;  // the same reasoning, one number
     try {
       const bvp::Solution start = bvp::solve_on_mesh(problem, coarse, far);
       bvp::Solution solution = bvp::solve_on_mesh(problem, bvp::guess_from(start), loose);
