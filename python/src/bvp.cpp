@@ -279,7 +279,7 @@ void add_bvp(py::module_& m) {
                        R"(A converged solution of the conduction problem (paper Section 3.2).
 
 Units: m = 1, x in units of L (0 at the cold wall, 1 at the hot one), T in units of T_C, q the
-heat flux (eqs 7, 8) in units of T_C^(3/2)/L^2 (m = 1), nu_cum the cumulative mean solids
+heat flux (eqs 7, 8) in units of T_C^(3/2)/L^3 (m = 1), nu_cum the cumulative mean solids
 fraction (eq 24).
 
 x, T, nu, q, nu_cum: numpy arrays at the solver's mesh nodes.

@@ -124,8 +124,8 @@ units of L (d = 1/(L/d)), n = 6 nu/(pi d^3). derivative=None gives the coefficie
                             "conductivity");
           },
           py::arg("nu"), py::arg("T"), py::arg("derivative") = py::none(),
-          "K, the coefficient of -dT/dx in the heat flux q = -K dT/dx - M dn/dx (eqs 7, 8); in "
-          "units m = 1, L = 1, T_C = 1.")
+          "K, the coefficient of -dT/dx in the heat flux q = -K dT/dx - M dn/dx (eqs 7, 8), in "
+          "units of T_C^(1/2)/L^2 (m = 1; q in T_C^(3/2)/L^3).")
       .def(
           "dn_coefficient",
           [](const PyClosure& c, const py::object& nu, const py::object& T,
@@ -134,8 +134,8 @@ units of L (d = 1/(L/d)), n = 6 nu/(pi d^3). derivative=None gives the coefficie
                             "dn_coefficient");
           },
           py::arg("nu"), py::arg("T"), py::arg("derivative") = py::none(),
-          "M, the coefficient of -dn/dx in the heat flux (eq 8; zero for Jenkins), with n = 6 "
-          "nu/(pi d^3) the number density in units of 1/L^3.")
+          "M, the coefficient of -dn/dx in the heat flux (eq 8; zero for Jenkins), in units of "
+          "T_C^(3/2) L (m = 1), with n = 6 nu/(pi d^3) the number density in units of 1/L^3.")
       .def("pressure", &pressure, py::arg("nu"), py::arg("T"), py::arg("derivative") = py::none(),
            "P, the pressure (eqs 19, 21), in units of T_C/L^3 (m = 1).")
       .def(
@@ -160,7 +160,7 @@ units of L (d = 1/(L/d)), n = 6 nu/(pi d^3). derivative=None gives the coefficie
           },
           py::arg("nu"), py::arg("T"), py::arg("dnu_dx"), py::arg("dT_dx"),
           "q = -K dT/dx - M dn/dx (eqs 7, 8) at nu, T with the gradients dnu/dx and dT/dx (x in "
-          "units of L), broadcast.")
+          "units of L), broadcast; in units of T_C^(3/2)/L^3 (m = 1).")
       .def(
           "number_density",
           [](const PyClosure& c, const py::object& nu) {
