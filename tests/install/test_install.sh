@@ -97,6 +97,7 @@ $launcher "$cxx" -std=c++20 -O2 "$source_dir/examples/consumer/fig8a.cpp" -o "$w
 # --- the Python module from the moved prefix: PYTHONPATH=<prefix>/<python_dir> (docs/python.md)
 if [ -n "$python_dir" ]; then
   module=$(ls "$prefix/$python_dir"/knudsen/_knudsen*.so) || fail "the Python module is not installed"
+  if ldd "$module" | grep -q libmpi; then fail "the Python module needs MPI: $(ldd "$module" | grep libmpi)"; fi
   for library in $(ldd "$module" | awk '/libknudsen/ { print $3 }'); do
     case "$(realpath "$library")" in
       "$prefix"/lib/*) ;;
