@@ -73,6 +73,61 @@ def fit_power(t, y):
 
 # ------------------------------------------------------------------------------------------ BVP
 
+def plot_bvp(rows, out):
+    """bvp.png: (a) true error against wall time, one line per case and collocation order (colour:
+    the case, marker: the order; both named in the legends), (b) the solver's estimate against
+    the true error. From the rows of bvp_section (also redrawn by --report-only)."""
+    from matplotlib.lines import Line2D
+    cases = {}
+    for r in rows:
+        parts = r["name"].split("/")
+        case = f"{parts[0]}/{parts[1]}"
+        order = next((int(p[len("order"):]) for p in parts if p.startswith("order")), None)
+        tol = next((float(p[len("tol"):]) for p in parts if p.startswith("tol")), None)
+        r.update(case=case, order=order, tol=tol)
+        cases.setdefault(case, []).append(r)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6))
+    markers = {4: "o", 6: "s", 8: "^", 10: "D"}
+    colours = {}
+    for case, rs in sorted(cases.items()):
+        colour = colours.setdefault(case, f"C{len(colours)}")
+        for order in (4, 6, 8, 10):
+            sel = sorted((r for r in rs if r["order"] == order and r["ok"]), key=lambda r: r["time_ms"])
+            if sel:
+                axes[0].loglog([r["time_ms"] for r in sel], [max(r["error"], 1e-16) for r in sel],
+                               marker=markers[order], color=colour, linestyle="-", alpha=0.8)
+        for r in rs:
+            if r["ok"] and r["error"] and r["estimate"]:
+                axes[1].loglog(r["error"], r["estimate"], markers[r["order"]], color=colour)
+    axes[0].set_xlabel("wall time (ms)")
+    axes[0].set_ylabel("true error (max relative, T and ν)")
+    low, high = axes[0].get_ylim()
+    axes[0].set_ylim(low / 1e3, high * 10)  # room for the legends below and above the data
+    case_legend = axes[0].legend(
+        [Line2D([], [], color=c) for c in colours.values()], list(colours), fontsize=6,
+        loc="upper right", title="case (colour)", title_fontsize=6)
+    axes[0].add_artist(case_legend)
+    orders = [o for o in (4, 6, 8, 10) if any(r["order"] == o for r in rows)]
+    axes[0].legend([Line2D([], [], color="gray", marker=markers[o], linestyle="-") for o in orders],
+                   [f"collocation order {o}" for o in orders], fontsize=6, loc="lower left",
+                   title="order (marker)", title_fontsize=6)
+    axes[0].set_title("(a)  BVP: true error against wall time, each tolerance a point", loc="left",
+                      fontsize=9)
+    lo, hi = 1e-15, 1e-2
+    axes[1].plot([lo, hi], [lo, hi], "k--", linewidth=0.8, label="estimate = true error")
+    axes[1].set_xlabel("true error")
+    axes[1].set_ylabel("the solver's error estimate")
+    axes[1].legend([Line2D([], [], color="gray", marker=markers[o], linestyle="none") for o in orders]
+                   + [Line2D([], [], color="black", linestyle="--", linewidth=0.8)],
+                   [f"collocation order {o}" for o in orders] + ["estimate = true error"],
+                   fontsize=6, loc="upper left")
+    axes[1].set_title("(b)  above the dashed line the estimate bounds the true error", loc="left",
+                      fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "bvp.png"), dpi=120)
+    plt.close(fig)
+
+
 def bvp_section(args, out):
     binary = os.path.join(args.build, "bench", "bench_bvp")
     repetitions = 3 if args.quick else 7
@@ -90,41 +145,7 @@ def bvp_section(args, out):
         rows.append(dict(name=name, time_ms=b["real_time"] * {"ns": 1e-6, "us": 1e-3, "ms": 1}[b["time_unit"]],
                          error=b.get("error"), estimate=b.get("estimate"), ok=b.get("ok", 1),
                          nodes=b.get("nodes")))
-    # group by case, order
-    cases = {}
-    for r in rows:
-        parts = r["name"].split("/")
-        case = f"{parts[0]}/{parts[1]}"
-        order = next((int(p[len("order"):]) for p in parts if p.startswith("order")), None)
-        tol = next((float(p[len("tol"):]) for p in parts if p.startswith("tol")), None)
-        r.update(case=case, order=order, tol=tol)
-        cases.setdefault(case, []).append(r)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    markers = {4: "o", 6: "s", 8: "^", 10: "D"}
-    colours = {}
-    for case, rs in sorted(cases.items()):
-        colour = colours.setdefault(case, f"C{len(colours)}")
-        for order in (4, 6, 8, 10):
-            sel = sorted((r for r in rs if r["order"] == order and r["ok"]), key=lambda r: r["time_ms"])
-            if sel:
-                axes[0].loglog([r["time_ms"] for r in sel], [max(r["error"], 1e-16) for r in sel],
-                               marker=markers[order], color=colour, linestyle="-", alpha=0.8,
-                               label=f"{case} order {order}" if order == 6 else None)
-        for r in rs:
-            if r["ok"] and r["error"] and r["estimate"]:
-                axes[1].loglog(r["error"], r["estimate"], markers[r["order"]], color=colour)
-    axes[0].set_xlabel("wall time (ms)")
-    axes[0].set_ylabel("true error (max relative, T and ν)")
-    axes[0].legend(fontsize=6)
-    axes[0].set_title("BVP: error vs time (○ order 4, □ 6, △ 8, ◇ 10)", fontsize=9)
-    lo, hi = 1e-15, 1e-2
-    axes[1].plot([lo, hi], [lo, hi], "k--", linewidth=0.8)
-    axes[1].set_xlabel("true error")
-    axes[1].set_ylabel("the solver's error estimate")
-    axes[1].set_title("estimate ≥ true error above the dashed line", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "bvp.png"), dpi=120)
-    plt.close(fig)
+    plot_bvp(rows, out)
     honest = [r for r in rows if r["ok"] and r["error"] is not None and r["estimate"] is not None]
     bounded = sum(1 for r in honest if r["estimate"] >= r["error"])
     return dict(rows=rows, bounded=bounded, compared=len(honest), repetitions=repetitions)
@@ -586,6 +607,8 @@ def main():
     args = parser.parse_args()
     if args.report_only:
         results = json.load(open(os.path.join(args.docs, "accuracy", "results.json")))
+        if "bvp" in results:
+            plot_bvp(results["bvp"]["rows"], os.path.join(args.docs, "accuracy"))
         path = os.path.join(args.docs, "accuracy-vs-time.md")
         report(results, path, args.quick)
         print(f"accuracy_vs_time.py: wrote {path}")

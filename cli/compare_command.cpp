@@ -26,6 +26,7 @@
 #include "knudsen/compare/profile_source.hpp"
 #include "knudsen/compare/reduced_domain.hpp"
 #include "knudsen/theory/closure.hpp"
+#include "layer_options.hpp"
 #include "profile_options.hpp"
 #include "profile_parameters.hpp"
 
@@ -44,6 +45,7 @@ struct CompareOptions {
   std::string output;  // report directory; none: table on stdout only
   double tolerance = 1e-6;
   bool figures = true;
+  std::string title;  // of the figures; empty: from e, L/d and the input's description
   compare::LayerSettings layer;
   InputOptions input_options;
   bool fit_jump = false;
@@ -215,8 +217,7 @@ void print_summary(std::ostream& out, const CompareOptions& o, const compare::Re
   out << "(BVP errors: 100 (BVP - MD)/MD at the measured points; layers: the share of the "
          "domain the two Knudsen layers cover)\n\n";
   for (std::size_t k = 0; k < theories.size(); ++k) {
-    compare::print_layer_table(out, results[k].layers, o.e, o.L_over_d, o.g0,
-                               o.layer.error_threshold_percent);
+    compare::print_layer_table(out, results[k].layers, o.e, o.L_over_d, o.g0, o.layer);
     out << '\n';
   }
 }
@@ -399,7 +400,8 @@ void run_compare(CompareOptions o) {
     summary["input"] = o.input;
     summary["description"] = file.description;
     summary["title"] =
-        fmt::format("{}: e = {}, L/d = {}", fs::path(o.input).filename().string(), o.e, o.L_over_d);
+        !o.title.empty() ? o.title
+                         : fmt::format("e = {}, L/d = {} ({})", o.e, o.L_over_d, file.description);
     summary["e"] = o.e;
     summary["L_over_d"] = o.L_over_d;
     summary["theories"] = theories;
@@ -495,9 +497,11 @@ const bool registered = register_command(
                       "figures profiles.png, bvp.png");
        app.add_option("--tol", o->tolerance, "BVP tolerance")->capture_default_str();
        app.add_flag("!--no-figures", o->figures, "Skip the PNG figures");
-       app.add_option("--threshold", o->layer.error_threshold_percent,
-                      "Heat-flux error departure that marks the layer, percentage points")
-           ->capture_default_str();
+       app.add_option("--title", o->title,
+                      "The figures' title, naming the figure and its parameters, e.g. \"Fig. 5: "
+                      "nu_bar = 0.05, e = 0.99, T_H/T_C = 2, L/d = 35\" (default: e and L/d with "
+                      "the input's description)");
+       const auto layer_options = add_layer_options(app);
        add_input_options(app, o->input_options);
        app.add_flag("--fit-jump", o->fit_jump,
                     "Fit the temperature-jump coefficient C (one for both walls, and one per wall) "
@@ -506,7 +510,10 @@ const bool registered = register_command(
                       "The interior, where mismatches are measured and C is fitted: farther than "
                       "this many lambda_wall from both walls")
            ->capture_default_str();
-       return [o] { run_compare(*o); };
+       return [o, layer_options] {
+         o->layer = layer_settings(*layer_options);
+         run_compare(*o);
+       };
      }});
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "knudsen/common/error.hpp"
 #include "knudsen/compare/layer_report.hpp"
 #include "knudsen/compare/profile_source.hpp"
+#include "layer_options.hpp"
 #include "profile_options.hpp"
 #include "profile_parameters.hpp"
 
@@ -51,7 +52,7 @@ void run_layer(LayerOptions options) {
   for (std::size_t i = 0; i < reports.size(); ++i) {
     if (i) std::cout << '\n';
     compare::print_layer_table(std::cout, reports[i], options.e, options.L_over_d, options.g0,
-                               options.settings.error_threshold_percent, lengths);
+                               options.settings, lengths);
   }
 }
 
@@ -72,17 +73,13 @@ const bool registered = register_command(
                       "Domain width over particle diameter, L/d (default: from a knudsen md "
                       "profile)");
        app.add_option("--g0", o->g0, "Radial distribution at contact")->capture_default_str();
-       app.add_option("--threshold", o->settings.error_threshold_percent,
-                      "Departure of the heat-flux error from its interior plateau that marks the "
-                      "layer, in percentage points")
-           ->capture_default_str();
-       app.add_option("--dTdx-threshold", o->settings.dTdx_threshold_relative,
-                      "Departure of dT/dx from its interior trend that marks the layer, as a "
-                      "fraction of the interior's largest |dT/dx|")
-           ->capture_default_str();
+       const auto layer_options = add_layer_options(app);
        app.add_flag("--json", o->json, "Write the report as JSON on stdout");
        add_input_options(app, o->input_options);
-       return [o] { run_layer(*o); };
+       return [o, layer_options] {
+         o->settings = layer_settings(*layer_options);
+         run_layer(*o);
+       };
      }});
 
 }  // namespace

@@ -16,6 +16,7 @@ knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp compare/test
                  compare/test_reduced_domain.cpp compare/test_combine.cpp
                  compare/test_profile_source.cpp compare/test_lammps_chunk.cpp
                  compare/test_jump_fit.cpp
+                 compare/test_change_point.cpp
                  DEPENDS knudsen::compare knudsen::common)
 target_compile_definitions(test_compare PRIVATE KNUDSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(SUNDIALS 6 REQUIRED)  # test_serial_vector compares with SUNDIALS' own operations

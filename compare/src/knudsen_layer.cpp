@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -344,6 +346,191 @@ EdgePair detect_edges(const Signal& signal, const EdgeCriterion& criterion,
   return pair;
 }
 
+const char* edge_method_name(EdgeMethod method) {
+  return method == EdgeMethod::change_point ? "change-point" : "threshold";
+}
+
+namespace {
+
+// The covariance (n × n, row-major) of a signal computed from the profile's measured quantities,
+// linearised in them: Σ = Σ_j σ_j² J_j J_jᵀ, J_j the derivative of the signal at every point with
+// respect to input j (q_j, T_j or ν_j; a forward difference of 10⁻³ σ_j), the inputs' errors
+// independent. The differences dT/dx, dν/dx share points, so neighbouring points' errors are
+// correlated (at lag 2 for the centred differences: negatively).
+std::vector<double> propagated_covariance(
+    const Profile& profile, const std::function<std::vector<double>(const Profile&)>& signal) {
+  const std::vector<double> at = signal(profile);
+  const std::size_t n = at.size();
+  std::vector<double> covariance(n * n, 0.0);
+  using Member = std::vector<double>& (*)(Profile&);
+  const std::pair<Member, const std::optional<std::vector<double>>*> inputs[] = {
+      {[](Profile& p) -> std::vector<double>& { return *p.q; }, &profile.q_se},
+      {[](Profile& p) -> std::vector<double>& { return p.T; }, &profile.T_se},
+      {[](Profile& p) -> std::vector<double>& { return p.nu; }, &profile.nu_se}};
+  std::vector<double> column(n);
+  for (const auto& [member, se] : inputs) {
+    if (!*se) continue;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double sigma = (**se)[j];
+      if (!(sigma > 0.0)) continue;
+      Profile perturbed = profile;
+      const double step = 1e-3 * sigma;
+      member(perturbed)[j] += step;
+      const std::vector<double> moved = signal(perturbed);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double derivative = (moved[i] - at[i]) / step;
+        column[i] = std::isfinite(derivative) ? derivative : 0.0;
+      }
+      for (std::size_t a = 0; a < n; ++a) {
+        if (column[a] == 0.0) continue;
+        for (std::size_t b = 0; b < n; ++b)
+          covariance[a * n + b] += sigma * sigma * column[a] * column[b];
+      }
+    }
+  }
+  return covariance;
+}
+
+std::string number(double value) {
+  return fmt::format("{:.3g}", value);
+}
+
+// The edges of the change-point model at both walls, with the fit's summary.
+struct ModelEdges {
+  Edge edge[2];
+  ModelSummary summary;
+};
+
+ModelEdges model_edges(const std::vector<double>& x, const std::vector<double>& value,
+                       const std::vector<double>& covariance, const std::vector<bool>& use,
+                       const ChangePointSettings& settings) {
+  ModelEdges result;
+  const ChangePointFit fit = fit_change_points(x, value, covariance, use, settings);
+  ModelSummary& s = result.summary;
+  s.failure = fit.failure;
+  s.used_points = fit.used_points;
+  for (int w = 0; w < 2; ++w) result.edge[w].method = edge_method_name(EdgeMethod::change_point);
+  if (!fit.failure.empty()) {
+    result.edge[0].note = result.edge[1].note = fit.failure;
+    return result;
+  }
+  s.plateau = fit.baseline;
+  s.plateau_covariance = fit.baseline_covariance;
+  s.chi2 = fit.chi2;
+  s.dof = fit.dof;
+  s.p_value = fit.fit_p_value;
+  double nearest[2] = {1.0, 1.0};
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!use[i]) continue;
+    nearest[0] = std::min(nearest[0], x[i]);
+    nearest[1] = std::min(nearest[1], 1.0 - x[i]);
+  }
+  for (int w = 0; w < 2; ++w) {
+    const WallDeparture& d = fit.wall[w];
+    Edge& e = result.edge[w];
+    e.p_value = d.p_value;
+    if (!d.present) {
+      e.note = fmt::format(
+          "no layer: the departure from the plateau is not significant (p = {}; a layer is "
+          "reported at p < {}), and a layer thinner than the nearest point's distance ({} L) "
+          "could not be seen",
+          number(d.p_value), number(settings.significance), number(nearest[w]));
+      continue;
+    }
+    e.distance = d.edge;
+    e.uncertainty = d.edge_sd;
+    e.interval = d.edge_interval;
+    e.decay_length = d.decay_length;
+    e.decay_length_uncertainty = d.decay_length_sd;
+    e.decay_length_interval = d.decay_length_interval;
+    e.departure_at_nearest = d.departure_at_nearest;
+    e.shape_power = d.power;
+    std::vector<std::string> notes;
+    if (!d.edge_interval.high) {
+      notes.push_back(
+          "the data do not bound the edge from above: its interval reaches the farthest edge "
+          "tried (the plateau needs points beyond both layers)");
+    }
+    if (fit.fit_p_value < 1e-3) {
+      notes.push_back(fmt::format(
+          "the model misfits the data (chi2 = {:.1f} for {} degrees of freedom, p = {}): the "
+          "interval may be too narrow",
+          fit.chi2, fit.dof, number(fit.fit_p_value)));
+    }
+    for (std::size_t k = 0; k < notes.size(); ++k) e.note += (k ? "; " : "") + notes[k];
+  }
+  return result;
+}
+
+// An edge of the threshold detector with its interval (normal: ± 1.96 standard deviations).
+Edge threshold_edge(Edge edge) {
+  edge.method = edge_method_name(EdgeMethod::threshold);
+  if (edge.distance) {
+    edge.interval = Interval{std::max(0.0, *edge.distance - 1.96 * edge.uncertainty),
+                             *edge.distance + 1.96 * edge.uncertainty};
+  }
+  return edge;
+}
+
+// The decay length (and the model's p-value) beside a threshold edge.
+void add_model_thickness(Edge& edge, const Edge& model) {
+  edge.p_value = model.p_value;
+  edge.decay_length = model.decay_length;
+  edge.decay_length_uncertainty = model.decay_length_uncertainty;
+  edge.decay_length_interval = model.decay_length_interval;
+  edge.departure_at_nearest = model.departure_at_nearest;
+}
+
+// One signal's edges at both walls by the method asked for (the threshold one when the profile
+// has no standard errors for the model), the decay lengths from the model where it can be fitted.
+struct SignalEdges {
+  Edge edge[2];
+  ModelSummary model;
+  std::optional<double> interior;
+  double interior_uncertainty = 0.0;
+  std::string failure;
+};
+
+SignalEdges signal_edges(const Signal& signal, const EdgeCriterion& criterion,
+                         const std::optional<std::vector<double>>& covariance,
+                         const std::vector<bool>& use, const ChangePointSettings& model_settings,
+                         const LayerSettings& settings) {
+  SignalEdges result;
+  std::optional<ModelEdges> model;
+  if (covariance) {
+    model = model_edges(signal.x, signal.value, *covariance, use, model_settings);
+    result.model = model->summary;
+  } else {
+    result.model.failure =
+        "the profile gives no standard errors for this signal: the change-point model needs them";
+  }
+  if (settings.method == EdgeMethod::change_point && model) {
+    for (int w = 0; w < 2; ++w) result.edge[w] = model->edge[w];
+    result.failure = model->summary.failure;
+    if (result.failure.empty()) {
+      result.interior = result.model.plateau[0];
+      result.interior_uncertainty = std::sqrt(result.model.plateau_covariance[0]);
+    }
+    return result;
+  }
+  const EdgePair pair = detect_edges(signal, criterion, settings.detector);
+  result.edge[0] = threshold_edge(pair.cold);
+  result.edge[1] = threshold_edge(pair.hot);
+  result.failure = pair.failure;
+  result.interior = pair.plateau_at_centre;
+  result.interior_uncertainty = pair.plateau_uncertainty;
+  for (int w = 0; w < 2; ++w) {
+    if (model) add_model_thickness(result.edge[w], model->edge[w]);
+    if (settings.method == EdgeMethod::change_point) {  // asked for the model, but it cannot run
+      result.edge[w].note += std::string(result.edge[w].note.empty() ? "" : "; ") +
+                             "threshold detector: " + result.model.failure;
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
 LayerReport analyse_knudsen_layers(const theory::Closure& closure, const Profile& profile,
                                    const LayerSettings& settings) {
   const std::size_t n = profile.x.size();
@@ -355,6 +542,7 @@ LayerReport analyse_knudsen_layers(const theory::Closure& closure, const Profile
   const double d = closure.diameter();
   LayerReport report;
   report.theory = std::string(closure.name());
+  report.x = profile.x;
 
   // The 2.5 and 5.0 mean-free-path rules.
   WallLayers* walls[2] = {&report.cold, &report.hot};
@@ -367,14 +555,15 @@ LayerReport analyse_knudsen_layers(const theory::Closure& closure, const Profile
 
   const TheoryFlux flux = theory_heat_flux(closure, profile);
   report.dT_dx = flux.dT_dx;
-  std::optional<std::vector<double>> dT_dx_se, dnu_dx_se;
-  if (profile.T_se) dT_dx_se = derivative_standard_error(profile.x, *profile.T_se);
-  if (profile.nu_se) dnu_dx_se = derivative_standard_error(profile.x, *profile.nu_se);
 
-  // The dT/dx edge.
+  // The dT/dx edge: dT/dx from the second-order differences of T, its covariance from T_se.
   {
-    Signal signal{profile.x, flux.dT_dx, dT_dx_se, {}};
+    Signal signal{profile.x, flux.dT_dx, std::nullopt, {}};
+    std::optional<std::vector<double>> covariance;
     if (profile.T_se) {
+      signal.sigma = derivative_standard_error(profile.x, *profile.T_se);
+      covariance =
+          propagated_covariance(profile, [](const Profile& p) { return derivative(p.x, p.T); });
       signal.redraw = [&profile](std::mt19937_64& random) {
         std::normal_distribution<double> normal(0.0, 1.0);
         std::vector<double> T = profile.T;
@@ -382,54 +571,55 @@ LayerReport analyse_knudsen_layers(const theory::Closure& closure, const Profile
         return derivative(profile.x, T);
       };
     }
-    const EdgePair edges = detect_edges(
+    const SignalEdges edges = signal_edges(
         signal, {EdgeCriterion::Kind::relative_to_plateau, settings.dTdx_threshold_relative},
-        settings.detector);
-    report.cold.dTdx_edge = edges.cold;
-    report.hot.dTdx_edge = edges.hot;
+        covariance, std::vector<bool>(n, true), settings.dTdx_model, settings);
+    report.cold.dTdx_edge = edges.edge[0];
+    report.hot.dTdx_edge = edges.edge[1];
+    report.dTdx_model = edges.model;
   }
 
-  // The error edge, from the percent error of the theory's heat flux, with its standard error:
-  // σ_E = (100/|q|) √(σ_qt² + (q_t/q)² σ_q²), σ_qt² = (K σ_T′)² + (M n′(ν) σ_ν′)² (the noise of the
-  // measured gradients dominates that of K and M themselves).
+  // The error edge, from the percent error E = 100 (q_theory − q)/q of the theory's heat flux,
+  // with its covariance propagated from the standard errors of q, T and ν.
   if (flux.q_error_percent) {
     const auto& q = *profile.q;
     report.q_error_percent = *flux.q_error_percent;
-    const bool have_se = profile.q_se || dT_dx_se || dnu_dx_se;
-    std::vector<double> sigma(n, 0.0);
-    bool q_everywhere_nonzero = true;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (q[i] == 0.0) {
-        q_everywhere_nonzero = false;
-        continue;
-      }
-      const theory::Coefficients c = closure.evaluate(profile.nu[i], profile.T[i]);
-      double theory_variance = 0.0;
-      if (dT_dx_se) theory_variance += std::pow(c.conductivity.value * (*dT_dx_se)[i], 2);
-      if (dnu_dx_se) {
-        theory_variance +=
-            std::pow(c.dn_coefficient.value * closure.number_density((*dnu_dx_se)[i]), 2);
-      }
-      const double q_se = profile.q_se ? (*profile.q_se)[i] : 0.0;
-      const double ratio = flux.q_theory[i] / q[i];
-      sigma[i] = 100.0 / std::abs(q[i]) * std::sqrt(theory_variance + ratio * ratio * q_se * q_se);
+    const bool have_se = profile.q_se || profile.T_se || profile.nu_se;
+    std::optional<std::vector<double>> covariance;
+    if (have_se) {
+      covariance = propagated_covariance(profile, [&closure](const Profile& p) {
+        return *theory_heat_flux(closure, p).q_error_percent;
+      });
+      report.q_error_se.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        report.q_error_se[i] = std::sqrt((*covariance)[i * n + i]);
     }
-    if (have_se) report.q_error_se = sigma;
-    // Points where q = 0 carry no information on the error: give them an infinite error.
-    std::vector<double> value = report.q_error_percent;
+    // Points where |q| is too small for a meaningful percentage are left out.
+    double q_largest = 0.0;
+    for (double qi : q) q_largest = std::max(q_largest, std::abs(qi));
+    report.q_error_masked.assign(n, false);
+    std::vector<bool> use(n, true);
     for (std::size_t i = 0; i < n; ++i) {
-      if (q[i] == 0.0) {
+      const double q_se = profile.q_se ? (*profile.q_se)[i] : 0.0;
+      report.q_error_masked[i] = q[i] == 0.0 || !std::isfinite(report.q_error_percent[i]) ||
+                                 std::abs(q[i]) < settings.min_q_over_se * q_se ||
+                                 std::abs(q[i]) < settings.min_q_fraction * q_largest;
+      use[i] = !report.q_error_masked[i];
+    }
+    std::vector<double> value = report.q_error_percent;
+    std::vector<double> sigma = have_se ? report.q_error_se : std::vector<double>(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (report.q_error_masked[i]) {  // no information for the threshold detector either
         value[i] = 0.0;
         sigma[i] = std::numeric_limits<double>::infinity();
       }
     }
-    Signal signal{profile.x,
-                  value,
-                  have_se || !q_everywhere_nonzero ? std::optional(sigma) : std::nullopt,
-                  {}};
+    const bool any_masked = std::find(use.begin(), use.end(), false) != use.end();
+    Signal signal{
+        profile.x, value, have_se || any_masked ? std::optional(sigma) : std::nullopt, {}};
     if (have_se) {
       // Re-draw the measured q, T and ν within their standard errors and recompute the error.
-      signal.redraw = [&profile, &closure](std::mt19937_64& random) {
+      signal.redraw = [&profile, &closure, &report](std::mt19937_64& random) {
         std::normal_distribution<double> normal(0.0, 1.0);
         Profile drawn = profile;
         const auto perturb = [&](std::vector<double>& values,
@@ -447,33 +637,46 @@ LayerReport analyse_knudsen_layers(const theory::Closure& closure, const Profile
         }
         std::vector<double> error = *theory_heat_flux(closure, drawn).q_error_percent;
         for (std::size_t i = 0; i < error.size(); ++i)
-          if ((*profile.q)[i] == 0.0 || !std::isfinite(error[i])) error[i] = 0.0;
+          if (report.q_error_masked[i] || !std::isfinite(error[i])) error[i] = 0.0;
         return error;
       };
     }
-    const EdgePair edges =
-        detect_edges(signal, {EdgeCriterion::Kind::absolute, settings.error_threshold_percent},
-                     settings.detector);
-    report.cold.error_edge = edges.cold;
-    report.hot.error_edge = edges.hot;
-    report.interior_error_percent = edges.plateau_at_centre;
-    report.interior_error_uncertainty = edges.plateau_uncertainty;
+    SignalEdges edges =
+        signal_edges(signal, {EdgeCriterion::Kind::absolute, settings.error_threshold_percent},
+                     covariance, use, settings.error_model, settings);
+    const std::size_t masked = std::size_t(std::count(use.begin(), use.end(), false));
+    if (masked > 0 && !edges.failure.empty()) {
+      // Say why points are missing.
+      const std::string why = fmt::format(
+          "{} of {} points are left out (|q| below {} standard errors or {}% of its largest "
+          "value: too small for a percentage); ",
+          masked, n, settings.min_q_over_se, 100 * settings.min_q_fraction);
+      edges.failure = why + edges.failure;
+      for (Edge& e : edges.edge) e.note = why + e.note;
+    }
+    report.cold.error_edge = edges.edge[0];
+    report.hot.error_edge = edges.edge[1];
+    report.error_model = edges.model;
+    report.interior_error_percent = edges.interior;
+    report.interior_error_uncertainty = edges.interior_uncertainty;
     report.error_failure = edges.failure;
   } else {
     report.error_failure = "the profile has no measured heat flux (column q)";
     report.cold.error_edge.note = report.hot.error_edge.note = report.error_failure;
+    report.error_model.failure = report.error_failure;
   }
 
   for (int w = 0; w < 2; ++w) {
     WallLayers& layer = *walls[w];
-    if (layer.error_edge.distance) {
-      layer.error_edge_mean_free_paths =
-          mean_free_paths(profile.x, profile.nu, d, which[w], *layer.error_edge.distance);
-    }
-    if (layer.dTdx_edge.distance) {
-      layer.dTdx_edge_mean_free_paths =
-          mean_free_paths(profile.x, profile.nu, d, which[w], *layer.dTdx_edge.distance);
-    }
+    const auto in_mean_free_paths = [&](const std::optional<double>& distance) {
+      return distance
+                 ? std::optional(mean_free_paths(profile.x, profile.nu, d, which[w], *distance))
+                 : std::nullopt;
+    };
+    layer.error_edge_mean_free_paths = in_mean_free_paths(layer.error_edge.distance);
+    layer.dTdx_edge_mean_free_paths = in_mean_free_paths(layer.dTdx_edge.distance);
+    layer.error_decay_length_mean_free_paths = in_mean_free_paths(layer.error_edge.decay_length);
+    layer.dTdx_decay_length_mean_free_paths = in_mean_free_paths(layer.dTdx_edge.decay_length);
   }
   if (report.cold.error_edge.distance && report.hot.error_edge.distance) {
     report.layer_share =

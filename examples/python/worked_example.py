@@ -43,11 +43,17 @@ layers = knudsen.layer(md, theory="garzo-dufty", e=0.9, L_over_d=35)
 cold, hot = layers["walls"]["cold"], layers["walls"]["hot"]
 print(f"layers (2.5 lambda_wall rule): {cold['rule_2_5']:.3f} L at the cold wall, "
       f"{hot['rule_2_5']:.3f} L at the hot wall")
-if layers["interior_error_percent"] is None:  # a short run: the detector says why it cannot tell
-    print(f"heat-flux error edge: {cold['error_edge_note']}")
-else:
+if layers["interior_error_percent"] is not None:
     print(f"interior heat-flux error {layers['interior_error_percent']:+.1f}% "
           f"+- {layers['interior_error_uncertainty']:.1f}")
+for name, wall in (("cold", cold), ("hot", hot)):
+    if wall["error_edge"] is None:  # the detector says why it cannot tell
+        print(f"heat-flux error edge, {name} wall: {wall['error_edge_note']}")
+    else:
+        low, high = wall["error_edge_interval"]
+        print(f"heat-flux error edge, {name} wall: {wall['error_edge']:.3f} L, 95% within "
+              f"[{low:.3f}, {'open' if high is None else f'{high:.3f}'}] "
+              f"({wall['error_edge_method']}, p = {wall['error_edge_p_value']:.1g})")
 
 # 4. The figure: T and nu, BVP against MD, and the heat-flux error with the layers
 x = np.linspace(0, 1, 201)

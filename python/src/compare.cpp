@@ -134,8 +134,10 @@ q_theory = -K dT/dx - M dn/dx (eqs 7, 8), the input's other columns, and q_error
   m.def(
       "layer",
       [](const py::object& profile, const std::string& theory, std::optional<double> e,
-         std::optional<double> L_over_d, const std::string& g0, double threshold,
-         double dTdx_threshold, const py::kwargs& input_given) {
+         std::optional<double> L_over_d, const std::string& g0,
+         const std::optional<std::string>& edge_method, std::optional<double> threshold,
+         std::optional<double> dTdx_threshold, std::optional<double> onset_power,
+         const py::kwargs& input_given) {
         const compare::InputOptions o = input_options(input_given, "layer");
         std::string input;
         const compare::ProfileFile file = read(
@@ -150,9 +152,8 @@ q_theory = -K dT/dx - M dn/dx (eqs 7, 8), the input's other columns, and q_error
         const double L =
             compare::resolve_parameter(L_over_d, file.L_over_d, "--L-over-d", input, warning);
         if (!warning.empty()) warn("knudsen.layer: " + warning);
-        compare::LayerSettings settings;
-        settings.error_threshold_percent = threshold;
-        settings.dTdx_threshold_relative = dTdx_threshold;
+        const compare::LayerSettings settings =
+            compare::layer_settings(edge_method, threshold, dTdx_threshold, onset_power);
         std::vector<compare::LayerReport> reports;
         {
           py::gil_scoped_release release;
@@ -163,17 +164,21 @@ q_theory = -K dT/dx - M dn/dx (eqs 7, 8), the input's other columns, and q_error
       },
       py::arg("profile"), py::arg("theory") = "both", py::arg("e") = py::none(),
       py::arg("L_over_d") = py::none(), py::arg("g0") = "carnahan-starling",
-      py::arg("threshold") = compare::LayerSettings{}.error_threshold_percent,
-      py::arg("dTdx_threshold") = compare::LayerSettings{}.dTdx_threshold_relative,
+      py::arg("edge_method") = py::none(), py::arg("threshold") = py::none(),
+      py::arg("dTdx_threshold") = py::none(), py::arg("onset_power") = py::none(),
       (std::string(
            R"(Where the Knudsen layer ends at each wall (paper Section 4), as `knudsen layer --json`.
 
 profile: as for knudsen.heat_flux (with q and the *_se columns of a knudsen md profile, the
 heat-flux error edge gets its uncertainty); theory: 'jenkins', 'garzo-dufty' or 'both'; e and
 L_over_d: from a knudsen md CSV or run file when None (given ones take precedence, with a
-warning if they differ); threshold: the departure of the heat-flux error from its interior
-plateau that marks the layer, in percentage points; dTdx_threshold: that of dT/dx from its
-interior trend, as a fraction of the interior's largest |dT/dx|.
+warning if they differ); edge_method: 'change-point' (the default: a fit of plateau plus
+departure with the profile's standard errors, a test for a layer at each wall, 95% intervals) or
+'threshold' (the paper's by-eye style; selected also by giving a threshold alone); threshold:
+the departure of the heat-flux error from its interior plateau that marks the layer, in
+percentage points (default 5); dTdx_threshold: that of dT/dx from its interior trend, as a
+fraction of the interior's largest |dT/dx| (default 0.2); onset_power: the change-point model's
+power of the departure's onset (default 2). As the command's options of the same names.
 
 Returns the dict `knudsen layer --json` prints, key for key: for one theory {"convention",
 "theory", "walls": {"cold": {...}, "hot": {...}}, "layer_share", "interior_error_percent", ...,

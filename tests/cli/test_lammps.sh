@@ -23,8 +23,16 @@ def same(u, v, path):
         assert len(u) == len(v), path
         for i, (p, q) in enumerate(zip(u, v)): same(p, q, f"{path}[{i}]")
     elif isinstance(u, float) and isinstance(v, (int, float)):
-        floor = points if "percent" in path or "interior_error_uncertainty" in path else 1e-12
-        assert abs(u - v) <= tol * max(abs(u), abs(v)) + floor, (path, u, v)
+        in_points = ("percent" in path or "interior_error_uncertainty" in path
+                     or "error_model/plateau[" in path)
+        floor = points if in_points else 1e-12
+        # the change-point detector's numbers sit at a minimum that Brent's method locates to 1e-7
+        # of its bracket (compare/src/change_point.cpp): a last-digit change in the input moves
+        # them by up to ~1e-6 relative (9e-7 measured on this example), so 1e-5 is allowed there
+        fitted = any(s in path for s in ("_model/", "_edge", "_decay_length", "interior_error",
+                                         "layer_share"))
+        relative = max(tol, 1e-5) if fitted else tol
+        assert abs(u - v) <= relative * max(abs(u), abs(v)) + floor, (path, u, v)
     else:
         assert u == v, (path, u, v)
 same(a, b, "")
@@ -32,7 +40,8 @@ PY
 }
 
 # --- the example: the same report as the CSV. With the box given (--L 35, --diameter 1) the bins
-# are exact and the numbers agree to rounding; with the box taken from the bins' span, to the 6
+# are exact and the numbers agree to rounding (the change-point fit's to its minimiser's tolerance);
+# with the box taken from the bins' span, to the 6
 # digits LAMMPS prints Coord1 with: a relative 1e-7 in L and d, so 1e-6 allowed, and in the
 # percentage error of q_theory (K ∝ 1/d²) 100 × 2e-7 = 2e-5 percentage points, so 1e-4 allowed
 "$knudsen" layer --input "$csv" --json > "$work/csv.json" || fail "layer on the CSV"

@@ -36,6 +36,54 @@ PY
 grep -q "heat-flux error edge" "$work/table.txt" || fail "table lacks the error-edge row"
 grep -q "lambda_wall = d/(6 nu_wall)" "$work/table.txt" || fail "table does not state the convention"
 
+# --- the change-point detector (the default) on a profile with standard errors: a departure of the
+# model's shape, 25 percentage points at the nearest point with its edge at 0.2 from the cold
+# wall, noise-free, with MD-like standard errors
+awk -F, 'BEGIN { OFS = "," } /^#/ { next } $1 == "x" { print "x,nu,T,q,nu_se,T_se,q_se"; next }
+         { e = $1 < 0.2 ? 0.25 * (($1 < 0.2 ? 0.2 - $1 : 0) / 0.15) ^ 2 : 0; q = $6 / (1 + e);
+           print $1, $2, $3, q, 3e-4 * $2, 5e-4 * $3, 2e-3 * (q < 0 ? -q : q) }' \
+  "$work/flux.csv" > "$work/with-se.csv"
+"$knudsen" layer --theory jenkins --e 1 --L-over-d 35 --input "$work/with-se.csv" --json > "$work/model.json" || fail "layer (change-point) failed"
+$py - "$work/model.json" <<'PY' || fail "change-point report"
+import json, sys
+j = json.load(open(sys.argv[1]))
+cold, hot = j["walls"]["cold"], j["walls"]["hot"]
+assert cold["error_edge_method"] == "change-point", cold
+# noise-free: the fit is exact, the edge is the planted one, its interval brackets it
+assert abs(cold["error_edge"] - 0.2) < 1e-3, cold
+low, high = cold["error_edge_interval"]
+assert low < 0.2 < high and cold["error_edge_uncertainty"] > 0, cold
+assert cold["error_edge_p_value"] < 0.01 and cold["error_edge_shape_power"] == 2, cold
+assert abs(cold["error_edge_departure_at_wall"] - 25) < 0.05, cold
+for key in ("error_decay_length", "error_decay_length_uncertainty", "error_decay_length_interval",
+            "error_decay_length_lambda", "dTdx_edge_interval", "dTdx_edge_method", "dTdx_decay_length"):
+    assert key in cold, key
+assert cold["error_decay_length"] > 0 and cold["error_decay_length_lambda"] > 0, cold
+assert hot["error_edge"] is None and hot["error_edge_interval"] is None, hot
+assert "not significant" in hot["error_edge_note"], hot
+assert abs(j["interior_error_percent"]) < 0.05, j
+m = j["error_model"]
+assert m["dof"] == 28 - 2 - 2 and m["chi2"] < 1, m   # plateau (2) and the layer's A and edge
+assert len(m["plateau"]) == 2 and len(m["plateau_covariance"]) == 2, m
+assert j["error_masked_x"] == [], j
+PY
+"$knudsen" layer --theory jenkins --e 1 --L-over-d 35 --input "$work/with-se.csv" > "$work/model.txt" || fail "table (change-point) failed"
+grep -q "95% interval" "$work/model.txt" || fail "table lacks the interval column"
+grep -q "error decay length" "$work/model.txt" || fail "table lacks the decay length row"
+grep -q "change-point model" "$work/model.txt" || fail "table does not name the detector"
+# --threshold alone selects the paper-style threshold detector; --edge-method names it
+for args in "--threshold 5" "--edge-method threshold"; do
+  "$knudsen" layer --theory jenkins --e 1 --L-over-d 35 --input "$work/with-se.csv" --json $args > "$work/threshold.json" || fail "layer $args failed"
+  $py - "$work/threshold.json" <<'PY' || fail "threshold method with $args"
+import json, sys
+cold = json.load(open(sys.argv[1]))["walls"]["cold"]
+assert cold["error_edge_method"] == "threshold", cold
+low, high = cold["error_edge_interval"]
+assert low < cold["error_edge"] < high, cold
+assert cold["error_decay_length"] is not None, cold   # from the model, beside the threshold edge
+PY
+done
+
 # --- a knudsen md run file gives the same report as its CSV, with e and L/d read from it
 sed -e 's/^equilibrate = .*/equilibrate = 20/' -e 's/^collect = .*/collect = 40/' \
   "$source_dir/examples/paper/fig7.toml" > "$work/tiny.toml"
@@ -57,6 +105,8 @@ expect_error() {
 expect_error "unknown theory 'both2'" --theory both2 --e 1 --L-over-d 35 --input "$sample"
 expect_error "must be in (0, 1]" --e 2 --L-over-d 35 --input "$sample"
 expect_error "--threshold must be positive" --e 1 --L-over-d 35 --input "$sample" --threshold -1
+expect_error "belong to --edge-method threshold" --e 1 --L-over-d 35 --input "$sample" --edge-method change-point --threshold 3
+expect_error "--edge-method must be change-point or threshold, got 'eyeball'" --e 1 --L-over-d 35 --input "$sample" --edge-method eyeball
 printf 'x,nu,T,q\n1,0.1,1,1\n2,0.1,1.1,1\n3,0.1,1.2,1\n' > "$work/units.csv"
 expect_error "must lie in [0, 1]" --e 1 --L-over-d 35 --input "$work/units.csv"
 printf '\x89HDF\r\n\x1a\nbroken' > "$work/broken.h5"

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -147,8 +148,10 @@ TEST_CASE("a plateau away from zero (inelastic-like interior error) does not hid
   CHECK(*r.interior_error_percent == doctest::Approx(30.0).epsilon(1e-3));  // q_t/q − 1 = 0.3
 }
 
-TEST_CASE("noisy input: the edge stays within its reported uncertainty over many draws") {
+TEST_CASE("threshold method, noisy input: the edge stays within its reported uncertainty") {
   const auto model = jenkins();
+  LayerSettings threshold;
+  threshold.method = EdgeMethod::threshold;
   // A smooth layer: the theory off by 50% e^{−s/0.05} near the cold wall; the 5-point threshold
   // is crossed at s = 0.05 ln 10 = 0.115. Standard errors: 1.5% of q, 2e-4 in T.
   Profile clean =
@@ -157,8 +160,9 @@ TEST_CASE("noisy input: the edge stays within its reported uncertainty over many
   clean.q_se = std::vector<double>(n);
   clean.T_se = std::vector<double>(n, 2e-4);
   for (std::size_t i = 0; i < n; ++i) (*clean.q_se)[i] = 0.015 * std::abs((*clean.q)[i]);
-  const LayerReport reference = analyse_knudsen_layers(*model, clean);
+  const LayerReport reference = analyse_knudsen_layers(*model, clean, threshold);
   REQUIRE(reference.cold.error_edge.distance);
+  CHECK(reference.cold.error_edge.method == "threshold");
   CHECK(*reference.cold.error_edge.distance == doctest::Approx(0.05 * std::log(10.0)).epsilon(0.1));
 
   std::mt19937_64 random(42);
@@ -171,7 +175,7 @@ TEST_CASE("noisy input: the edge stays within its reported uncertainty over many
       (*noisy.q)[i] += (*clean.q_se)[i] * normal(random);
       noisy.T[i] += (*clean.T_se)[i] * normal(random);
     }
-    const LayerReport r = analyse_knudsen_layers(*model, noisy);
+    const LayerReport r = analyse_knudsen_layers(*model, noisy, threshold);
     if (!r.cold.error_edge.distance) continue;
     ++draws;
     const double miss = std::abs(*r.cold.error_edge.distance - *reference.cold.error_edge.distance);
@@ -212,12 +216,34 @@ TEST_CASE("when the data cannot support a detection, it says so") {
   }
   SUBCASE("noise larger than the signal") {
     Profile p = with_layer(sample(), Wall::cold, [](double s) { return s < 0.1 ? 0.3 : 0.0; });
+    // T known to 2%: dT/dx, and with it the theory's q, to about 45% at each point.
+    p.T_se = std::vector<double>(p.x.size());
+    for (std::size_t i = 0; i < p.x.size(); ++i) (*p.T_se)[i] = 0.02 * p.T[i];
+    // The change-point test: a 30% departure at 3 points, each with a 45% error, is not
+    // significant.
+    const LayerReport r = analyse_knudsen_layers(*model, p);
+    CHECK_FALSE(r.cold.error_edge.distance);
+    CHECK_FALSE(r.hot.error_edge.distance);
+    CAPTURE(r.cold.error_edge.note);
+    CHECK(r.cold.error_edge.note.find("not significant") != std::string::npos);
+    REQUIRE(r.cold.error_edge.p_value);
+    CHECK(*r.cold.error_edge.p_value > 0.01);
+    // The threshold detector: the interior's noise is above the threshold.
+    LayerSettings threshold;
+    threshold.method = EdgeMethod::threshold;
+    const LayerReport t = analyse_knudsen_layers(*model, p, threshold);
+    CHECK_FALSE(t.cold.error_edge.distance);
+    CHECK(t.error_failure.find("too noisy") != std::string::npos);
+  }
+  SUBCASE("q too small for a percentage everywhere") {
+    Profile p = sample();
     p.q_se = std::vector<double>(p.x.size());
     for (std::size_t i = 0; i < p.x.size(); ++i) (*p.q_se)[i] = 0.5 * std::abs((*p.q)[i]);
     const LayerReport r = analyse_knudsen_layers(*model, p);
     CHECK_FALSE(r.cold.error_edge.distance);
-    CHECK_FALSE(r.hot.error_edge.distance);
-    CHECK(r.error_failure.find("too noisy") != std::string::npos);
+    CHECK(std::count(r.q_error_masked.begin(), r.q_error_masked.end(), true) == 28);
+    CAPTURE(r.error_failure);
+    CHECK(r.error_failure.find("left out") != std::string::npos);
   }
   SUBCASE("no temperature gradient") {
     Profile p = sample();
@@ -318,7 +344,11 @@ TEST_CASE("the interior error's uncertainty follows the noise: halving the noise
   const auto model = jenkins();
   double previous = 0.0;
   for (double level : {0.02, 0.01, 0.005}) {
-    Profile p = with_layer(sample(), Wall::cold, [](double s) { return s < 0.1 ? 0.3 : 0.1; });
+    // A plateau at 10% and a layer of the model's shape (30% at the nearest point, quadratic
+    // onset at 0.2): the model fits the noise-free profile exactly.
+    Profile p = with_layer(sample(), Wall::cold, [](double s) {
+      return 0.1 + (s < 0.2 ? 0.3 * std::pow((0.2 - s) / 0.15, 2) : 0.0);
+    });
     p.q_se = std::vector<double>(p.x.size());
     for (std::size_t i = 0; i < p.x.size(); ++i) (*p.q_se)[i] = level * std::abs((*p.q)[i]);
     const LayerReport r = analyse_knudsen_layers(*model, p);
@@ -326,12 +356,16 @@ TEST_CASE("the interior error's uncertainty follows the noise: halving the noise
     CHECK(*r.interior_error_percent == doctest::Approx(10.0).epsilon(1e-6));
     CAPTURE(level);
     CAPTURE(r.interior_error_uncertainty);
-    // A plateau fitted to ~16 interior points, each with a 110·level % error: roughly
-    // 110·level/√16·(a few, for a line's end) — and linear in the noise.
-    CHECK(r.interior_error_uncertainty > 0.1 * 110 * level);
-    CHECK(r.interior_error_uncertainty < 110 * level);
+    // The plateau's value at x = 1/2 from a straight line through points with independent errors
+    // of 110·level percentage points (q_t/q = 1.1): with the 23 points beyond the layer alone,
+    // 110·level √(1/23 + (1/2 − x̄)²/Σ(x − x̄)²) = 0.223 · 110·level; with all 28 points,
+    // 110·level/√28 = 0.189 · 110·level. The layer's points inform it partly.
+    CHECK(r.interior_error_uncertainty > 0.189 * 110 * level);
+    CHECK(r.interior_error_uncertainty < 0.223 * 110 * level);
+    // Linear in the noise: the noise-free profile is fitted exactly, whatever its errors (to the
+    // 10⁻⁶ of the covariance's forward differences, 10⁻³ σ, through the curvature of q_t/q).
     if (previous > 0)
-      CHECK(previous / r.interior_error_uncertainty == doctest::Approx(2.0).epsilon(0.25));
+      CHECK(previous / r.interior_error_uncertainty == doctest::Approx(2.0).epsilon(1e-5));
     previous = r.interior_error_uncertainty;
   }
 }

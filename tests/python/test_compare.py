@@ -112,6 +112,38 @@ def test_layer_reads_e_and_L_over_d_from_a_knudsen_md_profile(tmp):
     assert str(error.value) == message
     with pytest.raises(ValueError, match="--threshold must be positive"):
         knudsen.layer(SAMPLE, e=1, L_over_d=35, threshold=-1)
+    # the detector's keywords are the command's options
+    for options, keywords in ((("--edge-method", "threshold", "--threshold", "3"),
+                               dict(edge_method="threshold", threshold=3)),
+                              (("--onset-power", "3"), dict(onset_power=3))):
+        expected = json.loads(cli("layer", "--input", tmp / "tiny.csv", "--json", *options)[1])
+        assert knudsen.layer(tmp / "tiny.csv", **keywords) == expected
+    with pytest.raises(ValueError, match="belong to --edge-method threshold"):
+        knudsen.layer(tmp / "tiny.csv", edge_method="change-point", threshold=3)
+    # the edges' method and 95% interval: the change-point model by default (the md profile gives
+    # standard errors), an interval that holds its edge; the threshold one's is edge ± 1.96 sd
+    walls = lambda got: [got["theories"][t]["walls"][w]  # noqa: E731
+                         for t in ("jenkins", "garzo-dufty") for w in ("cold", "hot")]
+    found = 0
+    for method, keywords in (("change-point", {}), ("threshold", dict(threshold=5))):
+        for wall in walls(knudsen.layer(tmp / "tiny.csv", **keywords)):
+            for name in ("error_edge", "dTdx_edge"):
+                assert wall[name + "_method"] == method
+                edge, interval = wall[name], wall[name + "_interval"]
+                if edge is None:
+                    assert interval is None
+                    continue
+                found += 1
+                low, high = interval
+                assert low <= edge and (high is None or edge <= high)
+                sd = wall[name + "_uncertainty"]
+                if method == "threshold" and sd is not None:
+                    assert interval == pytest.approx([edge - 1.96 * sd, edge + 1.96 * sd])
+    assert found > 0
+    # a profile without standard errors falls back to the threshold detector and says so
+    for wall in walls(knudsen.layer(SAMPLE, e=1, L_over_d=35)):
+        assert wall["error_edge_method"] == "threshold"
+        assert "no standard errors" in wall["error_edge_note"]
 
 
 def test_the_input_options_are_keywords_as_the_commands_have_them(tmp):

@@ -3,6 +3,7 @@
 // module returns it: one function per report, so that every front end gives the same numbers and
 // the same JSON keys.
 
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -16,6 +17,16 @@ namespace knudsen::compare {
 
 // InputError naming the option when a threshold is not positive.
 void validate(const LayerSettings& settings);
+
+// The detector's options as every front end takes them: `method` "change-point" or "threshold"
+// (none given: the threshold method when a threshold is given — what --threshold meant before the
+// change-point model became the default — else the change-point one), the threshold method's
+// thresholds, the change-point model's onset power. InputError naming the option for an unknown
+// method, a threshold given with --edge-method change-point, or a power outside [1, 10].
+LayerSettings layer_settings(const std::optional<std::string>& method,
+                             const std::optional<double>& threshold,
+                             const std::optional<double>& dTdx_threshold,
+                             const std::optional<double>& onset_power);
 
 // The analysis of `profile` for one closure, or for every closure when `theory` is "both".
 // InputError naming the parameter for e outside (0, 1], L/d ≤ 1, an unknown theory or g0, bad
@@ -45,8 +56,10 @@ nlohmann::json layer_json(const std::vector<LayerReport>& reports, const std::st
                           double restitution, double L_over_d, const Lengths& lengths = {},
                           const std::string& units = {});
 
-// One row per wall and method: distance from the wall, uncertainty, in units of lambda_wall, note.
+// One row per wall and method: distance from the wall, uncertainty (one standard deviation), 95%
+// interval, in units of lambda_wall, note; the decay lengths beside the edges.
 void print_layer_table(std::ostream& out, const LayerReport& report, double e, double L_over_d,
-                       const std::string& g0, double threshold, const Lengths& lengths = {});
+                       const std::string& g0, const LayerSettings& settings,
+                       const Lengths& lengths = {});
 
 }  // namespace knudsen::compare
