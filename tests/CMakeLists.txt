@@ -70,10 +70,12 @@ add_test(NAME cli_lammps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_lammps.sh
                                  $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})
 
 # The Python module (python/): pytest, one test per file, against the knudsen executable and the
-# closure values of the C++ library (closure_reference).
+# closure values and the map of the C++ library (closure_reference, grid_reference).
 if(KNUDSEN_PYTHON)
   add_executable(closure_reference python/closure_reference.cpp)
   target_link_libraries(closure_reference PRIVATE knudsen::theory fmt::fmt knudsen_warnings)
+  add_executable(grid_reference python/grid_reference.cpp)
+  target_link_libraries(grid_reference PRIVATE knudsen::conduction fmt::fmt knudsen_warnings)
   foreach(part closure bvp compare md)
     add_test(NAME python_${part}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
@@ -81,7 +83,7 @@ if(KNUDSEN_PYTHON)
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(python_${part} PROPERTIES
       TIMEOUT 300
-      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;KNUDSEN_EXE=$<TARGET_FILE:knudsen>;KNUDSEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};KNUDSEN_CLOSURE_REFERENCE=$<TARGET_FILE:closure_reference>")
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;KNUDSEN_EXE=$<TARGET_FILE:knudsen>;KNUDSEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};KNUDSEN_CLOSURE_REFERENCE=$<TARGET_FILE:closure_reference>;KNUDSEN_GRID_REFERENCE=$<TARGET_FILE:grid_reference>")
   endforeach()
 endif()
 if(KNUDSEN_PYTHON)

@@ -302,7 +302,7 @@ shooting check.)")
           "The solids fraction at the mesh nodes.")
       .def_property_readonly(
           "q", [](const Solution& s) { return s.node_array("q"); },
-          "The heat flux at the mesh nodes (eqs 7, 8).")
+          "The heat flux at the mesh nodes (eqs 7, 8), in units of T_C^(3/2)/L^3 (m = 1).")
       .def_property_readonly(
           "nu_cum", [](const Solution& s) { return s.node_array("nu_cum"); },
           "The cumulative mean solids fraction at the mesh nodes (eq 24).")
@@ -492,27 +492,43 @@ mass_defect, seconds, C_0, C_1: arrays of shape (len(rows), len(columns)), what 
 walls, else NaN); NaN where a point failed. failures: a list of dicts (row, column, message).
 solutions: with solutions=True a list of rows of knudsen.Solution (None where failed), else None.
 Units as knudsen.Solution's.)")
-      .def_readonly("row_name", &Grid::row_name)
-      .def_readonly("column_name", &Grid::column_name)
-      .def_readonly("rows", &Grid::rows)
-      .def_readonly("columns", &Grid::columns)
-      .def_readonly("converged", &Grid::converged)
-      .def_readonly("nodes", &Grid::nodes)
-      .def_readonly("error_estimate", &Grid::error_estimate)
-      .def_readonly("T_0", &Grid::T_0)
-      .def_readonly("T_half", &Grid::T_half)
-      .def_readonly("T_1", &Grid::T_1)
-      .def_readonly("nu_0", &Grid::nu_0)
-      .def_readonly("nu_half", &Grid::nu_half)
-      .def_readonly("nu_1", &Grid::nu_1)
-      .def_readonly("q_0", &Grid::q_0)
-      .def_readonly("q_1", &Grid::q_1)
-      .def_readonly("mass_defect", &Grid::mass_defect)
-      .def_readonly("seconds", &Grid::seconds)
-      .def_readonly("C_0", &Grid::C_0)
-      .def_readonly("C_1", &Grid::C_1)
-      .def_readonly("failures", &Grid::failures)
-      .def_readonly("solutions", &Grid::solutions)
+      .def_readonly("row_name", &Grid::row_name,
+                    "The parameter that varies from row to row (solve_bvp's keyword).")
+      .def_readonly("column_name", &Grid::column_name,
+                    "The parameter that varies along a row (solve_bvp's keyword).")
+      .def_readonly("rows", &Grid::rows, "The row parameter's values, a numpy array.")
+      .def_readonly("columns", &Grid::columns, "The column parameter's values, a numpy array.")
+      .def_readonly("converged", &Grid::converged,
+                    "True where the point converged (a bool array of shape (rows, columns)).")
+      .def_readonly("nodes", &Grid::nodes,
+                    "The mesh nodes a point's solution has (NaN where it failed).")
+      .def_readonly("error_estimate", &Grid::error_estimate,
+                    "The solver's error estimate at each point (knudsen.Solution.error_estimate).")
+      .def_readonly("T_0", &Grid::T_0,
+                    "T at the cold wall, x = 0, in units of T_C (1 with no-slip walls).")
+      .def_readonly("T_half", &Grid::T_half, "T at the centre, x = 1/2, in units of T_C.")
+      .def_readonly("T_1", &Grid::T_1,
+                    "T at the hot wall, x = 1, in units of T_C (T_H/T_C with no-slip walls).")
+      .def_readonly("nu_0", &Grid::nu_0, "The solids fraction at the cold wall, x = 0.")
+      .def_readonly("nu_half", &Grid::nu_half, "The solids fraction at the centre, x = 1/2.")
+      .def_readonly("nu_1", &Grid::nu_1, "The solids fraction at the hot wall, x = 1.")
+      .def_readonly("q_0", &Grid::q_0,
+                    "The heat flux at the cold wall, in units of T_C^(3/2)/L^3 (m = 1).")
+      .def_readonly("q_1", &Grid::q_1,
+                    "The heat flux at the hot wall, in units of T_C^(3/2)/L^3 (m = 1).")
+      .def_readonly(
+          "mass_defect", &Grid::mass_defect,
+          "The integral of nu over x minus nu_bar (eq 23): the mass constraint's residual.")
+      .def_readonly("seconds", &Grid::seconds, "A point's solve time, in seconds of wall time.")
+      .def_readonly("C_0", &Grid::C_0,
+                    "The temperature-jump coefficient at the cold wall (NaN with no-slip walls).")
+      .def_readonly("C_1", &Grid::C_1,
+                    "The temperature-jump coefficient at the hot wall (NaN with no-slip walls).")
+      .def_readonly("failures", &Grid::failures,
+                    "The points the solver gave up on: a list of dicts (row, column, message).")
+      .def_readonly(
+          "solutions", &Grid::solutions,
+          "With solutions=True, rows of knudsen.Solution (None where a point failed); else None.")
       .def("__repr__", [](const Grid& g) {
         return fmt::format("<knudsen.Grid: {} rows of {} by {} columns of {}, {} failed>",
                            py::len(g.rows), g.row_name, py::len(g.columns), g.column_name,

@@ -160,12 +160,20 @@ summary: the summary `knudsen md --summary` writes (N, collisions, Z, collision 
 fluxes at the walls, energy balance, warnings, ...), a dict. series: collisions_per_particle,
 time, T, Z, x_cm, energy_lost, a dict of arrays. scene: the scene's TOML text. warnings: a list.
 path: the run file read or written, if any.)")
-      .def_readonly("profiles", &RunResult::profiles)
-      .def_readonly("summary", &RunResult::summary)
-      .def_readonly("series", &RunResult::series)
-      .def_readonly("scene", &RunResult::scene)
-      .def_readonly("warnings", &RunResult::warnings)
-      .def_readonly("path", &RunResult::path)
+      .def_readonly("profiles", &RunResult::profiles,
+                    "The reported strips as a dict of numpy arrays: x (units of L), nu, T (units "
+                    "of the scene's T_C), q, q_kin, q_coll (T_C^(3/2)/L^3, m = 1), gamma "
+                    "(T_C^(3/2)/L^4), ... and their standard errors *_se (the columns of "
+                    "`knudsen md --csv`).")
+      .def_readonly("summary", &RunResult::summary,
+                    "The run's summary as `knudsen md --summary` writes it (a dict).")
+      .def_readonly("series", &RunResult::series,
+                    "The time series (collisions_per_particle, time in L/sqrt(T_C/m), T, Z, x_cm, "
+                    "energy_lost), a dict of numpy arrays.")
+      .def_readonly("scene", &RunResult::scene, "The scene's TOML text.")
+      .def_readonly("warnings", &RunResult::warnings, "The run's warnings, a list of str.")
+      .def_readonly("path", &RunResult::path,
+                    "The run file read (md.load) or written (output=), or ''.")
       .def("__repr__", [](const RunResult& r) {
         return fmt::format("<knudsen.md.RunResult: {} strips, {} series rows{}>",
                            r.profiles.contains("x") ? py::len(r.profiles["x"]) : 0,

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # examples/python/*.py end to end: each runs, prints what it should and writes a PNG, and
-# docs/python.md shows the worked example as the file is.
+# docs/python.md shows the worked example as the file is; README's three lines of `import knudsen`
+# and docs/python.md's first example run as they stand.
 # Arguments: the Python, the build's python/ directory, the source directory.
 set -euo pipefail
 python=$1 package=$2 source_dir=$3
@@ -24,5 +25,21 @@ import pathlib, sys
 root = pathlib.Path(sys.argv[1])
 code = (root / "examples/python/worked_example.py").read_text()
 assert "```python\n" + code + "```" in (root / "docs/python.md").read_text()
+PY
+# README's three lines (its "From Python" section) and docs/python.md's "At a glance" run as they are
+"$python" - "$source_dir" <<'PY' || fail "README's or docs/python.md's first Python lines"
+import contextlib, io, pathlib, re, sys
+root = pathlib.Path(sys.argv[1])
+def block(doc, heading):
+    text = (root / doc).read_text()
+    return re.search(r"```python\n(.*?)```", text[text.index(heading):], re.S).group(1)
+readme = block("README.md", "### From Python")
+assert readme.count("\n") == 3 and readme.startswith("import knudsen\n"), readme
+out = io.StringIO()
+with contextlib.redirect_stdout(out):
+    exec(readme, {})
+T, error = map(float, out.getvalue().split())
+assert 0 < T < 1 and 0 < error <= 1e-6, out.getvalue()  # Fig. 8a: colder than the walls inside
+exec(block("docs/python.md", "## At a glance"), {})
 PY
 echo "python examples passed"

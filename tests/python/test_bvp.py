@@ -1,6 +1,9 @@
-"""knudsen.solve_bvp, sweep and solve_grid against `knudsen bvp` (the same library: bit for bit),
-the solution's attributes and its polynomial, the keywords, and the errors."""
+"""knudsen.solve_bvp, sweep and solve_grid against `knudsen bvp` and the C++ library's sweep_grid
+(the same library: bit for bit), the solution's attributes and its polynomial, the keywords, the
+errors, the GIL released and Ctrl-C."""
 
+import os
+import subprocess
 import threading
 import time
 
@@ -183,6 +186,23 @@ def test_a_grid_is_rows_of_sweeps_and_agrees_with_single_solves():
     assert g.C_0.shape == (3, 3) and np.isnan(g.C_0).all()  # no-slip walls
 
 
+def test_a_grid_is_the_libraries_sweep_grid_bit_for_bit():
+    """knudsen.solve_grid against conduction::sweep_grid called from C++ (grid_reference): the
+    same points in the same order from the same neighbours, so every summary number is equal."""
+    out = subprocess.run([os.environ["KNUDSEN_GRID_REFERENCE"]], capture_output=True, text=True,
+                         check=True).stdout
+    g = knudsen.solve_grid("nu_bar", [0.05, 0.1, 0.15], "e", [0.9, 0.95, 1.0],
+                           theory="garzo-dufty", ratio=2, L_over_d=35)
+    names = ["nodes", "error_estimate", "T_0", "T_half", "T_1", "nu_0", "nu_half", "nu_1", "q_0",
+             "q_1", "mass_defect"]
+    lines = out.splitlines()
+    assert len(lines) == 9
+    for line in lines:
+        i, j, *numbers = line.split()
+        for name, value in zip(names, numbers, strict=True):
+            assert getattr(g, name)[int(i), int(j)] == float(value), (i, j, name)
+
+
 def test_solves_release_the_gil():
     """A map of 64 points takes tens of milliseconds; a Python thread counting meanwhile
     gets through at least a quarter of what it does alone in the same time (with the GIL held
@@ -212,7 +232,39 @@ def test_solves_release_the_gil():
     assert counted > 0.25 * alone, (counted, alone, duration)
 
 
+def test_ctrl_c_stops_a_sweep_and_a_map():
+    """Ctrl-C (here _thread.interrupt_main from a timer, what the SIGINT handler does) ends a
+    sweep of 3000 points and a map of 10^4 (seconds each) within a few tenths of a second: both
+    look for it every tenth of a second between points, without the GIL in between."""
+    import _thread
+    long_runs = [
+        lambda: knudsen.sweep("nu_bar", np.linspace(0.05, 0.3, 3000), theory="garzo-dufty",
+                              e=0.9, ratio=2, L_over_d=35),
+        lambda: knudsen.solve_grid("nu_bar", np.linspace(0.05, 0.15, 100), "e",
+                                   np.linspace(0.9, 1, 100), theory="garzo-dufty", ratio=2,
+                                   L_over_d=35),
+    ]
+    for run in long_runs:
+        timer = threading.Timer(0.1, _thread.interrupt_main)
+        start = time.perf_counter()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            run()
+        elapsed = time.perf_counter() - start
+        timer.join()
+        assert elapsed < 2.0, elapsed
+
+
 def test_help_reads_well():
     for text in (knudsen.solve_bvp.__doc__, knudsen.sweep.__doc__, knudsen.Solution.__doc__):
         assert "T_C" in text or "units" in text
     assert "Returns a knudsen.Solution" in knudsen.solve_bvp.__doc__
+    # help() on a class lists every attribute with its line of documentation
+    for cls in (knudsen.Closure, knudsen.Solution, knudsen.Grid, knudsen.md.RunResult):
+        for name, member in vars(cls).items():
+            if not name.startswith("_"):
+                doc = getattr(member, "__doc__", None)
+                assert doc and len(doc.strip()) > 15, (cls.__name__, name)
+    for name in ("q", "q_0", "q_1"):
+        owner = knudsen.Solution if name == "q" else knudsen.Grid
+        assert "T_C^(3/2)/L^3" in vars(owner)[name].__doc__, name

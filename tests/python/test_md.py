@@ -3,6 +3,10 @@ a dict, the GIL released while it runs, Ctrl-C ending it with a checkpoint from 
 bit for bit, and bad scenes as ValueError."""
 
 import _thread
+import os
+import signal
+import subprocess
+import sys
 import threading
 import time
 import tomllib
@@ -144,6 +148,35 @@ def test_ctrl_c_stops_with_a_checkpoint_and_resume_continues_bit_for_bit(tmp, ca
     assert not checkpoint.exists()  # removed once the run completes
     with pytest.raises(ValueError, match="--resume: no checkpoint"):
         knudsen.md.run(scene, progress=False, checkpoint=checkpoint, resume=True)
+
+
+def test_a_real_sigint_stops_a_script_with_a_checkpoint(tmp):
+    """Ctrl-C as a terminal sends it: SIGINT to a Python process inside md.run (not the simulated
+    interrupt above). The script ends within a fraction of a second with KeyboardInterrupt (Python
+    then exits by SIGINT, as a process Ctrl-C killed), the checkpoint written and named."""
+    scene = tmp / "long.toml"
+    scene.write_text(SCENE.replace("collect = 200", "collect = 100000"))  # minutes: never finishes
+    script = (
+        "import knudsen\n"
+        "def progress(done, total, rate):\n"
+        "    print('running', flush=True)\n"
+        f"knudsen.md.run({str(scene)!r}, progress=progress, checkpoint={str(tmp / 'run.checkpoint')!r})\n"
+        "print('finished', flush=True)\n")
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=os.environ)
+    try:
+        assert child.stdout.readline() == "running\n"  # inside the run, past its start
+        start = time.perf_counter()
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=60)
+    finally:
+        child.kill()  # if it went on running
+        child.wait()
+    assert time.perf_counter() - start < 5  # the run looks for it ten times a second
+    assert "finished" not in out
+    assert child.returncode == -signal.SIGINT and err.rstrip().endswith("KeyboardInterrupt"), err
+    assert f"checkpoint written to '{tmp / 'run.checkpoint'}': continue with resume=True" in err
+    assert (tmp / "run.checkpoint").exists()
 
 
 def test_progress_line(capfd):
