@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -13,7 +14,6 @@
 #include "knudsen/compare/profile_source.hpp"
 #include "layer_options.hpp"
 #include "profile_options.hpp"
-#include "profile_parameters.hpp"
 
 namespace knudsen::cli {
 
@@ -30,29 +30,24 @@ struct LayerOptions {
   InputOptions input_options;
 };
 
-void run_layer(LayerOptions options) {
+void run_layer(const LayerOptions& options) {
   const compare::ProfileFile file = compare::read_profile_file(
       options.input, read_options(options.input_options, options.L_over_d));
   print_warnings(file, "layer");
-  const compare::Lengths lengths =
-      compare::report_lengths(file, output_in_input_units(options.input_options));
-  options.e = resolve_from_file(options.e, file.restitution, "--e", options.input);
-  options.L_over_d =
-      resolve_from_file(options.L_over_d, file.L_over_d, "--L-over-d", options.input);
-  const std::vector<compare::LayerReport> reports = compare::analyse_layers(
-      file.profile, options.theory, options.e, options.L_over_d, options.g0, options.settings);
+  const auto given = [](double v) { return std::isnan(v) ? std::nullopt : std::optional(v); };
+  const compare::LayerAnalysis analysis = compare::analyse_layer_file(
+      file, options.input, given(options.e), given(options.L_over_d), options.theory, options.g0,
+      options.settings, output_in_input_units(options.input_options));
+  for (const auto& w : analysis.warnings) std::cerr << "knudsen: warning: " << w << '\n';
   if (options.json) {
-    std::cout << compare::layer_json(reports, options.input, options.e, options.L_over_d, lengths,
-                                     file.units.describe_reading())
-                     .dump(2)
-              << '\n';
+    std::cout << compare::layer_json(analysis).dump(2) << '\n';
     return;
   }
-  if (!file.units.identity()) std::cout << file.units.describe_reading() << "\n\n";
-  for (std::size_t i = 0; i < reports.size(); ++i) {
+  if (!file.units.identity()) std::cout << analysis.units << "\n\n";
+  for (std::size_t i = 0; i < analysis.reports.size(); ++i) {
     if (i) std::cout << '\n';
-    compare::print_layer_table(std::cout, reports[i], options.e, options.L_over_d, options.g0,
-                               options.settings, lengths);
+    compare::print_layer_table(std::cout, analysis.reports[i], analysis.restitution,
+                               analysis.L_over_d, options.g0, options.settings, analysis.lengths);
   }
 }
 

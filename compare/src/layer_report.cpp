@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -197,6 +198,29 @@ nlohmann::json layer_json(const std::vector<LayerReport>& reports, const std::st
   j["L_over_d"] = L_over_d;
   if (!units.empty()) j["units"] = units;  // the conversion applied on reading
   return j;
+}
+
+LayerAnalysis analyse_layer_file(const ProfileFile& file, const std::string& input,
+                                 const std::optional<double>& restitution,
+                                 const std::optional<double>& L_over_d, const std::string& theory,
+                                 const std::string& radial_distribution,
+                                 const LayerSettings& settings, bool input_units) {
+  LayerAnalysis a;
+  a.input = input;
+  a.lengths = report_lengths(file, input_units);
+  a.units = file.units.describe_reading();
+  std::string warning;
+  a.restitution = resolve_parameter(restitution, file.restitution, "--e", input, warning);
+  if (!warning.empty()) a.warnings.push_back(std::exchange(warning, {}));
+  a.L_over_d = resolve_parameter(L_over_d, file.L_over_d, "--L-over-d", input, warning);
+  if (!warning.empty()) a.warnings.push_back(warning);
+  a.reports = analyse_layers(file.profile, theory, a.restitution, a.L_over_d, radial_distribution,
+                             settings);
+  return a;
+}
+
+nlohmann::json layer_json(const LayerAnalysis& a) {
+  return layer_json(a.reports, a.input, a.restitution, a.L_over_d, a.lengths, a.units);
 }
 
 namespace {

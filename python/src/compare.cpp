@@ -142,25 +142,16 @@ q_theory = -K dT/dx - M dn/dx (eqs 7, 8), the input's other columns, and q_error
         std::string input;
         const compare::ProfileFile file = read(
             profile, compare::read_options(o, L_over_d.value_or(std::nan(""))), input, "layer");
-        const compare::Lengths lengths =
-            compare::report_lengths(file, compare::output_in_input_units(o));
-        std::string warning;
-        const double restitution =
-            compare::resolve_parameter(e, file.restitution, "--e", input, warning);
-        if (!warning.empty()) warn("knudsen.layer: " + warning);
-        warning.clear();
-        const double L =
-            compare::resolve_parameter(L_over_d, file.L_over_d, "--L-over-d", input, warning);
-        if (!warning.empty()) warn("knudsen.layer: " + warning);
         const compare::LayerSettings settings =
             compare::layer_settings(edge_method, threshold, dTdx_threshold, onset_power);
-        std::vector<compare::LayerReport> reports;
+        compare::LayerAnalysis analysis;
         {
           py::gil_scoped_release release;
-          reports = compare::analyse_layers(file.profile, theory, restitution, L, g0, settings);
+          analysis = compare::analyse_layer_file(file, input, e, L_over_d, theory, g0, settings,
+                                                 compare::output_in_input_units(o));
         }
-        return from_json(compare::layer_json(reports, input, restitution, L, lengths,
-                                             file.units.describe_reading()));
+        for (const auto& w : analysis.warnings) warn("knudsen.layer: " + w);
+        return from_json(compare::layer_json(analysis));
       },
       py::arg("profile"), py::arg("theory") = "both", py::arg("e") = py::none(),
       py::arg("L_over_d") = py::none(), py::arg("g0") = "carnahan-starling",

@@ -8,6 +8,8 @@
 #include "knudsen/common/csv.hpp"
 #include "knudsen/common/error.hpp"
 #include "knudsen/compare/knudsen_layer.hpp"
+#include "knudsen/compare/layer_report.hpp"
+#include "knudsen/compare/profile_source.hpp"
 
 using namespace knudsen;
 using namespace knudsen::compare;
@@ -368,4 +370,44 @@ TEST_CASE("the interior error's uncertainty follows the noise: halving the noise
       CHECK(previous / r.interior_error_uncertainty == doctest::Approx(2.0).epsilon(1e-5));
     previous = r.interior_error_uncertainty;
   }
+}
+
+TEST_CASE(
+    "analyse_layer_file: e and L/d from the caller or the file, and the report as layer_json") {
+  // the sample read as `knudsen layer` reads it: a CSV that does not say e or L/d
+  const ProfileFile file = read_profile_file(
+      KNUDSEN_SOURCE_DIR "/examples/profiles/sample-jenkins-e1-ratio2.csv", ReadOptions{});
+  const LayerSettings settings =
+      layer_settings(std::nullopt, std::nullopt, std::nullopt, std::nullopt);
+  const LayerAnalysis a = analyse_layer_file(file, "sample.csv", 1.0, 35.0, "both",
+                                             "carnahan-starling", settings, false);
+  CHECK(a.warnings.empty());
+  CHECK(a.restitution == 1.0);
+  CHECK(a.L_over_d == 35.0);
+  REQUIRE(a.reports.size() == 2);
+  const std::vector<LayerReport> direct =
+      analyse_layers(file.profile, "both", 1.0, 35.0, "carnahan-starling", settings);
+  CHECK(layer_json(a) ==
+        layer_json(direct, "sample.csv", 1.0, 35.0, {}, file.units.describe_reading()));
+  CHECK(layer_json(a)["input"] == "sample.csv");
+  // neither the caller nor the file gives e: the option is named
+  CHECK_THROWS_WITH_AS(analyse_layer_file(file, "sample.csv", std::nullopt, 35.0, "jenkins",
+                                          "carnahan-starling", settings, false),
+                       doctest::Contains("--e"), InputError);
+  // a file that gives them: taken from it, and a warning where the caller's differ
+  ProfileFile said = file;
+  said.restitution = 1.0;
+  said.L_over_d = 35.0;
+  const LayerAnalysis from_file = analyse_layer_file(
+      said, "run.csv", std::nullopt, std::nullopt, "jenkins", "carnahan-starling", settings, false);
+  CHECK(from_file.restitution == 1.0);
+  CHECK(from_file.L_over_d == 35.0);
+  CHECK(from_file.warnings.empty());
+  const LayerAnalysis differs = analyse_layer_file(said, "run.csv", 0.95, 40.0, "jenkins",
+                                                   "carnahan-starling", settings, false);
+  CHECK(differs.restitution == 0.95);
+  CHECK(differs.L_over_d == 40.0);
+  REQUIRE(differs.warnings.size() == 2);
+  CHECK(differs.warnings[0].find("--e") != std::string::npos);
+  CHECK(differs.warnings[1].find("--L-over-d") != std::string::npos);
 }

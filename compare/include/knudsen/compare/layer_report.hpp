@@ -56,6 +56,27 @@ nlohmann::json layer_json(const std::vector<LayerReport>& reports, const std::st
                           double restitution, double L_over_d, const Lengths& lengths = {},
                           const std::string& units = {});
 
+// `knudsen layer` from the profile read to the reports (and knudsen.layer, the same steps): e and
+// L/d the caller's where given, else the file's (resolve_parameter: InputError naming --e or
+// --L-over-d when neither gives one, a warning when both do and they differ), the analysis for
+// `theory` (analyse_layers), distances in L or, with `input_units`, in the input's unit.
+struct LayerAnalysis {
+  std::vector<LayerReport> reports;
+  double restitution = 0.0, L_over_d = 0.0;  // the values used
+  Lengths lengths;
+  std::string input;                  // what the reports call the profile: its path, or "profile"
+  std::string units;                  // how the input was read (UnitSystem::describe_reading)
+  std::vector<std::string> warnings;  // a given e or L/d that differs from the file's
+};
+LayerAnalysis analyse_layer_file(const ProfileFile& file, const std::string& input,
+                                 const std::optional<double>& restitution,
+                                 const std::optional<double>& L_over_d, const std::string& theory,
+                                 const std::string& radial_distribution,
+                                 const LayerSettings& settings, bool input_units);
+
+// What `knudsen layer --json` writes for the analysis (layer_json above).
+nlohmann::json layer_json(const LayerAnalysis& analysis);
+
 // One row per wall and method: distance from the wall, uncertainty (one standard deviation), 95%
 // interval, in units of lambda_wall, note; the decay lengths beside the edges.
 void print_layer_table(std::ostream& out, const LayerReport& report, double e, double L_over_d,
