@@ -40,3 +40,9 @@ target_link_libraries(clock_rate PRIVATE knudsen_warnings)
 # A sweep's and a map's cost per point against a warm single solve (docs/library.md, Speed).
 add_executable(bvp_sweep bvp_sweep.cpp)
 target_link_libraries(bvp_sweep PRIVATE knudsen::conduction knudsen_warnings)
+
+# The MD's reported standard errors for runs of several lengths cut from long run files, against
+# independent seeds (bench/calibrate_errors.py; docs/accuracy-vs-time.md, section 3).
+add_executable(md_error_calibration md_error_calibration.cpp)
+target_link_libraries(md_error_calibration PRIVATE knudsen::md nlohmann_json::nlohmann_json
+                                                   knudsen_warnings)

@@ -9,7 +9,7 @@ packages=(
   libhdf5-dev                          # md run files (serial HDF5)
   doctest-dev                          # unit tests
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev   # CLI, scenes, JSON, formatting
-  libgsl-dev libeigen3-dev             # compare/: the temperature-jump fit, the Knudsen-layer detector
+  libgsl-dev libeigen3-dev             # GSL: md standard errors, the temperature-jump fit, the layer detector
   libbenchmark-dev                     # bench/
   libopenmpi-dev openmpi-bin           # optional: knudsen md --replicas and knudsen study over MPI ranks
   python3 python3-numpy python3-matplotlib   # figures (PNG)

@@ -32,7 +32,7 @@ knudsen_add_test(test_md
                  SOURCES md/test_scene.cpp md/test_calendar.cpp md/test_strips.cpp md/test_kinematics.cpp
                          md/test_thermal_wall.cpp md/test_collision_rule.cpp md/test_output.cpp
                          md/test_resume.cpp md/test_collapse.cpp md/test_renumber.cpp
-                         md/test_prefetch.cpp
+                         md/test_prefetch.cpp md/test_time_average_error.cpp
                  DEPENDS knudsen::md PkgConfig::HDF5 nlohmann_json::nlohmann_json fmt::fmt)
 knudsen_add_test(test_md_physics
                  SOURCES md/test_elastic_box.cpp md/test_walls.cpp md/test_cooling.cpp md/test_gravity.cpp

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
+
+#include "knudsen/md/time_average_error.hpp"
 
 namespace knudsen::md {
 
@@ -26,29 +29,12 @@ GlobalTotals operator+(GlobalTotals a, const GlobalTotals& b) {
   return a;
 }
 
-// Block averaging with a blocking analysis (Flyvbjerg & Petersen 1989): the jackknife error over
-// the blocks, then over pairs, quadruples, ... of consecutive blocks while at least 16 groups
-// remain; the largest is reported. Blocks shorter than the slowest correlation time make the
-// error over the blocks themselves too small, and longer groups see more of that correlation
-// (T between thermal walls: 1.9-2.0x too small at 2,000 collisions per particle with 64 plain
-// blocks, 1.5x with this analysis, both measured against independent seeds by
-// bench/accuracy_vs_time.py: docs/accuracy-vs-time.md at commits 5170455 and 97aa587). The
-// largest over the levels is never smaller than the plain block error: conservative where blocks
-// are anti-correlated (q), closer to honest where they are correlated (T).
-constexpr std::size_t fewest_groups = 16;
-
-// Sums over all blocks, and over all blocks but one group of consecutive blocks (the jackknife's
-// leave-one-out samples), for each level of the blocking analysis: the blocks themselves, then
-// pairs, quadruples, ... of them. Every level is summed once, here; `use` selects one.
+// The collection's blocks, their sums, and the sums without one block (the jackknife's
+// leave-one-out samples), from which every estimate and its block series are computed.
 struct BlockSums {
-  struct Level {
-    std::vector<GlobalTotals> global;  // per group of consecutive blocks
-    std::vector<StripSums> strips;
-  };
   std::vector<const Block*> blocks;
   GlobalTotals global_total;
   StripSums strip_total;
-  std::vector<Level> levels;  // levels[0]: one group per block
 
   BlockSums(const std::vector<Block>& all, int strips) {
     strip_total.reset(strips);
@@ -58,53 +44,53 @@ struct BlockSums {
       for (std::size_t k = 0; k < strip_total.data.size(); ++k)
         strip_total.data[k] += block.strips.data[k];
     }
-    for (std::size_t groups = blocks.size(); levels.empty() || groups >= fewest_groups;
-         groups /= 2) {
-      levels.push_back(grouped(groups, strips));
-      if (groups < 2) break;
-    }
-    use(0);
   }
-  std::size_t count() const { return current_->global.size(); }
-  void use(std::size_t level) { current_ = &levels[level]; }
+  std::size_t count() const { return blocks.size(); }
   GlobalTotals global(long without) const {
     return without < 0 ? global_total
-                       : global_total - current_->global[static_cast<std::size_t>(without)];
+                       : global_total - blocks[static_cast<std::size_t>(without)]->global;
   }
   double strip(long without, int field, int s) const {
     const double total = strip_total.field(field)[s];
     return without < 0
                ? total
-               : total - current_->strips[static_cast<std::size_t>(without)].field(field)[s];
+               : total - blocks[static_cast<std::size_t>(without)]->strips.field(field)[s];
   }
-
- private:
-  // The blocks in `groups` runs of consecutive blocks (sizes differing by at most one).
-  Level grouped(std::size_t groups, int strips) const {
-    Level level{std::vector<GlobalTotals>(groups), std::vector<StripSums>(groups)};
-    for (std::size_t g = 0; g < groups; ++g) {
-      level.strips[g].reset(strips);
-      for (std::size_t b = g * blocks.size() / groups; b < (g + 1) * blocks.size() / groups; ++b) {
-        level.global[g] = level.global[g] + blocks[b]->global;
-        for (std::size_t k = 0; k < strip_total.data.size(); ++k)
-          level.strips[g].data[k] += blocks[b]->strips.data[k];
-      }
-    }
-    return level;
-  }
-  const Level* current_ = nullptr;
 };
 
+// An estimate's block series: the jackknife pseudo-values n θ − (n − 1) θ_(−b), whose mean is the
+// (bias-corrected) estimate and whose fluctuations are its linearised block values, so that ratios
+// (T = ∫C²/3∫n, q = flux/duration, ...) get the errors of their own numerator and denominator
+// together. Plain block averaging of the pseudo-values is the jackknife.
 template <class Estimator>
-Estimate blocked_jackknife(BlockSums& sums, Estimator&& estimate) {
-  sums.use(0);
-  Estimate result = jackknife(sums.count(), estimate);
-  for (std::size_t level = 1; level < sums.levels.size(); ++level) {
-    sums.use(level);
-    result.error = std::max(result.error, jackknife(sums.count(), estimate).error);
+std::vector<double> pseudo_values(std::size_t blocks, Estimator&& estimate) {
+  const double all = estimate(-1);
+  const double n = static_cast<double>(blocks);
+  std::vector<double> p(blocks);
+  for (std::size_t b = 0; b < blocks; ++b)
+    p[b] = n * all - (n - 1.0) * estimate(static_cast<long>(b));
+  return p;
+}
+
+// The standard errors of several estimates of one quantity (the strips of a profile, which share
+// the system's correlation time), from the model of their blocking curves
+// (time_average_error.hpp). `name` and the block length (collisions per particle) go into a
+// warning when the run is too short for the model to measure the correlation time.
+std::vector<double> errors_of(const std::vector<std::vector<double>>& series,
+                              const std::string& name, double block_length,
+                              std::vector<std::string>& warnings) {
+  if (series.empty() || series.front().size() < 4) {
+    return std::vector<double>(series.size(), std::numeric_limits<double>::quiet_NaN());
   }
-  sums.use(0);  // the plain blocks for everything else (the energy balance's own jackknife)
-  return result;
+  const TimeAverageErrors e = time_average_errors(series);
+  if (e.at_bound) {
+    warnings.push_back(fmt::format(
+        "{}: the correlation time is at least an eighth of the collection ({:.0f} collisions per "
+        "particle): the run is too short to measure its own standard errors; run longer or "
+        "combine seeds (knudsen combine checks them against the seeds' scatter)",
+        name, e.correlation_time * block_length));
+  }
+  return e.standard_error;
 }
 
 // Relative linear trend of per-block values over the collection: slope × duration / mean.
@@ -158,6 +144,14 @@ std::vector<std::size_t> StripProfiles::reported() const {
 
 RunResults compute_results(const Scene& scene, const Measurements* measurements,
                            const RunFacts& facts) {
+  if (!measurements) return compute_results(scene, Collection{}, facts);
+  Collection c{measurements->quantities(), measurements->strip_count(),
+               measurements->strip_width(), measurements->blocks(), measurements->series()};
+  return compute_results(scene, c, facts);
+}
+
+RunResults compute_results(const Scene& scene, const Collection& collection,
+                           const RunFacts& facts) {
   RunResults out;
   const double N = static_cast<double>(scene.N);
   const double Lx = scene.box.x;  // L_x in d: the unit of length of every output
@@ -190,18 +184,18 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
     out.warnings.push_back(fmt::format(
         "total energy drifted by {:.3g} (relative) in an elastic box", *out.energy_drift_rel));
   }
-  if (!measurements) return out;
+  if (collection.blocks.empty() && collection.series.empty() && collection.strips == 0) return out;
 
   // ---- time series, in paper units
-  for (SeriesRow row : measurements->series()) {
+  for (SeriesRow row : collection.series) {
     row.time /= Lx;
     row.x_cm /= Lx;
     out.series.push_back(row);
   }
 
-  const Quantities& q = measurements->quantities();
-  const int S = measurements->strip_count();
-  BlockSums sums(measurements->blocks(), S);
+  const Quantities& q = collection.quantities;
+  const int S = collection.strips;
+  BlockSums sums(collection.blocks, S);
   const std::size_t B = sums.count();
   out.blocks = B;
   if (B == 0) return out;
@@ -212,39 +206,47 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
                     "or a longer run.collect)",
                     B));
   }
+  // collisions per particle per block (blocks hold equal numbers of pair collisions)
+  const double block_length = 2.0 * static_cast<double>(facts.collect_collisions) / N /
+                              static_cast<double>(B);
 
-  // ---- global quantities
-  auto global = [&](auto&& f) {
-    return blocked_jackknife(sums, [&](long without) { return f(sums.global(without)); });
+  // ---- global quantities, each with its own model of its block series
+  auto global = [&](const std::string& name, auto&& f) {
+    Estimate e;
+    e.value = f(sums.global_total);
+    e.error = errors_of({pseudo_values(B, [&](long without) { return f(sums.global(without)); })},
+                        name, block_length, out.warnings)
+                  .front();
+    return e;
   };
   out.T_mean = global(
-      [&](const GlobalTotals& g) { return 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration); });
+      "T_mean", [&](const GlobalTotals& g) { return 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration); });
   if (scene.walls) {
-    out.x_cm = global([&](const GlobalTotals& g) { return g.x_sum_time / (N * g.duration) / Lx; });
-    out.heat_flux_wall_low = global([&](const GlobalTotals& g) {
+    out.x_cm = global("x_cm", [&](const GlobalTotals& g) { return g.x_sum_time / (N * g.duration) / Lx; });
+    out.heat_flux_wall_low = global("heat_flux_wall_low", [&](const GlobalTotals& g) {
       return g.wall_energy[0] / (area * g.duration) * Lx * Lx * Lx;
     });
-    out.heat_flux_wall_high = global([&](const GlobalTotals& g) {
+    out.heat_flux_wall_high = global("heat_flux_wall_high", [&](const GlobalTotals& g) {
       return -g.wall_energy[1] / (area * g.duration) * Lx * Lx * Lx;
     });
   }
   if (scene.restitution < 1.0) {
-    out.dissipation_rate = global([&](const GlobalTotals& g) {
+    out.dissipation_rate = global("dissipation_rate", [&](const GlobalTotals& g) {
       return g.energy_lost / (volume * g.duration) * Lx * Lx * Lx * Lx;
     });
   }
   if (q.Z) {
     // Z = P/(nT) = 1 + Σ D|J| / (2 ∫K dt); P = (2∫K dt/3 + Σ D|J|/3) / (V Δt); ω = 2 N_coll/(N Δt)
     out.Z = global(
-        [&](const GlobalTotals& g) { return 1.0 + g.virial / (2.0 * g.kinetic_energy_time); });
-    out.pressure = global([&](const GlobalTotals& g) {
+        "Z", [&](const GlobalTotals& g) { return 1.0 + g.virial / (2.0 * g.kinetic_energy_time); });
+    out.pressure = global("pressure", [&](const GlobalTotals& g) {
       return (2.0 * g.kinetic_energy_time + g.virial) / (3.0 * volume * g.duration) * Lx * Lx * Lx;
     });
     out.collision_rate = global(
-        [&](const GlobalTotals& g) { return 2.0 * g.pair_collisions / (N * g.duration) * Lx; });
+        "collision_rate", [&](const GlobalTotals& g) { return 2.0 * g.pair_collisions / (N * g.duration) * Lx; });
     // The exact identity of elastic hard spheres in equilibrium, ω = 6 (Z − 1) √T / (d √π), as a
     // residual with its own error (ω and Z are correlated; the jackknife accounts for it).
-    out.collision_rate_identity_residual = global([&](const GlobalTotals& g) {
+    out.collision_rate_identity_residual = global("collision_rate_identity_residual", [&](const GlobalTotals& g) {
       const double omega = 2.0 * g.pair_collisions / (N * g.duration);
       const double Z = 1.0 + g.virial / (2.0 * g.kinetic_energy_time);
       const double T = 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration);
@@ -280,7 +282,7 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
 
   // ---- strips
   StripProfiles& strips = out.strips;
-  const double w = measurements->strip_width();
+  const double w = collection.strip_width;
   const double strip_volume = area * w;
   for (int s = 0; s < S; ++s) {
     strips.x_low.push_back(s * w / Lx);
@@ -293,11 +295,12 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
   auto column = [&](const std::string& name, auto&& f) {
     ProfileColumn c;
     c.name = name;
+    std::vector<std::vector<double>> series;
     for (int s = 0; s < S; ++s) {
-      const Estimate e = blocked_jackknife(sums, [&](long without) { return f(without, s); });
-      c.value.push_back(e.value);
-      c.error.push_back(e.error);
+      c.value.push_back(f(-1L, s));
+      series.push_back(pseudo_values(B, [&](long without) { return f(without, s); }));
     }
+    c.error = errors_of(series, name, block_length, out.warnings);
     strips.columns.push_back(std::move(c));
   };
   const double L3 = Lx * Lx * Lx;
@@ -356,14 +359,16 @@ RunResults compute_results(const Scene& scene, const Measurements* measurements,
     double largest = 0.0, largest_se = 0.0, sum_se2 = 0.0, inner_largest_se = 0.0,
            inner_sum_se2 = 0.0;
     std::size_t inner = 0;
+    // the residuals' block series (pseudo-values, as for every other estimate)
+    std::vector<std::vector<double>> series(rows.size(), std::vector<double>(B));
+    const double n = static_cast<double>(B);
+    for (std::size_t b = 0; b < B; ++b)
+      for (std::size_t k = 0; k < rows.size(); ++k)
+        series[k][b] = n * full[k] - (n - 1.0) * partial[b][k];
+    const std::vector<double> errors =
+        errors_of(series, "energy_balance_residual", block_length, out.warnings);
     for (std::size_t k = 0; k < rows.size(); ++k) {
-      double mean = 0.0;
-      for (const auto& p : partial) mean += p[k];
-      mean /= static_cast<double>(B);
-      double var = 0.0;
-      for (const auto& p : partial) var += (p[k] - mean) * (p[k] - mean);
-      const double se =
-          B > 1 ? std::sqrt(static_cast<double>(B - 1) / static_cast<double>(B) * var) : nan;
+      const double se = errors[k];
       c.value[rows[k]] = full[k];
       c.error[rows[k]] = se;
       largest = std::max(largest, std::abs(full[k]));

@@ -4,6 +4,9 @@
 
 #include <optional>
 
+#include <cmath>
+#include <iterator>
+
 #include <fmt/format.h>
 
 #include "knudsen/common/error.hpp"
@@ -87,7 +90,90 @@ std::optional<std::vector<std::string>> read_string_array_attribute(hid_t object
   return values;
 }
 
+// A two-dimensional dataset [rows][columns], row-major.
+std::vector<double> read_matrix(hid_t group, const std::string& name, const std::string& path,
+                                hsize_t& rows, hsize_t& columns) {
+  const Opened set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose,
+                   fmt::format("{}: no dataset /strips/blocks/{}", path, name));
+  const Opened space(H5Dget_space(set), H5Sclose, fmt::format("{}: /strips/blocks/{}", path, name));
+  if (H5Sget_simple_extent_ndims(space) != 2) {
+    throw InputError(fmt::format("{}: /strips/blocks/{} is not two-dimensional", path, name));
+  }
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  rows = dims[0];
+  columns = dims[1];
+  std::vector<double> values(rows * columns);
+  if (!values.empty() &&
+      H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+    throw InputError(fmt::format("{}: cannot read /strips/blocks/{}", path, name));
+  }
+  return values;
+}
+
 }  // namespace
+
+RunBlocks read_run_blocks(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const Opened file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                    fmt::format("cannot open '{}' as an HDF5 file", path));
+  RunBlocks run;
+  run.scene = parse_scene(read_text(file, "scene", path), path);
+  const Opened blocks(H5Gopen2(file, "strips/blocks", H5P_DEFAULT), H5Gclose,
+                      fmt::format("{}: no /strips/blocks group (a run without measurements, or "
+                                  "not a single knudsen md run)",
+                                  path));
+  const char* fields[] = {"centre_time",  "volume_time",      "v2_time",
+                          "kinetic_flux", "collisional_flux", "dissipation"};
+  static_assert(std::size(fields) == StripSums::field_count);
+  std::vector<std::vector<double>> data;
+  hsize_t B = 0, S = 0;
+  for (const char* name : fields) {
+    hsize_t rows = 0, columns = 0;
+    data.push_back(read_matrix(blocks, name, path, rows, columns));
+    if (!data.front().empty() && (rows != (B ? B : rows) || columns != (S ? S : columns))) {
+      throw InputError(fmt::format("{}: /strips/blocks/{} has another shape", path, name));
+    }
+    B = rows;
+    S = columns;
+  }
+  auto per_block = [&](const char* name) {
+    std::vector<double> v = read_doubles(blocks, name, path, "strips/blocks");
+    if (v.size() != B) {
+      throw InputError(fmt::format("{}: /strips/blocks/{} has {} entries for {} blocks", path,
+                                   name, v.size(), B));
+    }
+    return v;
+  };
+  const auto start = per_block("start"), end = per_block("end"), duration = per_block("duration"),
+             pairs = per_block("pair_collisions"), virial = per_block("virial"),
+             kinetic = per_block("kinetic_energy_time"), x_sum = per_block("x_sum_time"),
+             lost = per_block("energy_lost"), wall_low = per_block("wall_energy_low"),
+             wall_high = per_block("wall_energy_high");
+  Collection& c = run.collection;
+  c.quantities = run.scene.quantities;
+  c.strips = static_cast<int>(S);
+  c.strip_width = run.scene.box.x / static_cast<double>(S);
+  for (hsize_t b = 0; b < B; ++b) {
+    Block block;
+    block.start = start[b];
+    block.end = end[b];
+    block.global.duration = duration[b];
+    block.global.pair_collisions = pairs[b];
+    block.global.virial = virial[b];
+    block.global.kinetic_energy_time = kinetic[b];
+    block.global.x_sum_time = x_sum[b];
+    block.global.energy_lost = lost[b];
+    block.global.wall_energy = {wall_low[b], wall_high[b]};
+    block.strips.reset(static_cast<int>(S));
+    for (int f = 0; f < StripSums::field_count; ++f)
+      for (hsize_t s = 0; s < S; ++s) block.strips.field(f)[s] = data[f][b * S + s];
+    c.blocks.push_back(std::move(block));
+    run.facts.collect_collisions += static_cast<std::uint64_t>(std::llround(pairs[b]));
+  }
+  run.facts.collisions = run.facts.collect_collisions;
+  return run;
+}
 
 Table read_run_profiles(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as InputError, not printed

@@ -520,7 +520,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
                     reader.at(measure, "measure.", "series_every"), scene.series_every,
                     (scene.equilibrate + scene.collect) / scene.series_every));
   }
-  scene.blocks = static_cast<int>(reader.integer(measure, "measure.", "blocks").value_or(64));
+  scene.blocks = static_cast<int>(reader.integer(measure, "measure.", "blocks").value_or(1024));
   if (scene.blocks < 2 || scene.blocks > 100000) {
     throw InputError(fmt::format("{}: between 2 and 100000 blocks, got {}",
                                  reader.at(measure, "measure.", "blocks"), scene.blocks));

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "knudsen/md/run.hpp"
+#include "knudsen/md/time_average_error.hpp"
 #include "md_helpers.hpp"
 #include "scenes.hpp"
 
@@ -105,32 +106,31 @@ TEST_CASE("thermal walls, e = 1: uniform heat flux, closed energy balance, Ensko
     for (std::size_t k : rows) mean += flux(without, k);
     return flux(without, s) - mean / static_cast<double>(rows.size());
   };
-  // The reported T errors are the blocking analysis's: the largest jackknife error over the 64
-  // blocks, their 32 pairs and 16 quadruples (computed here from the raw blocks, independently of
-  // results.cpp), so never below the plain block error.
+  // The reported T errors are the model of md/time_average_error.hpp applied to the jackknife
+  // pseudo-values of every strip's T, all strips together (they share the correlation time):
+  // recomputed here from the raw blocks, independently of results.cpp's sums.
   const ProfileColumn& T = *strips.find("T");
   REQUIRE(blocks.size() == 64);
-  for (std::size_t s : rows) {
-    double largest_error = 0.0, plain_error = 0.0;
-    for (std::size_t group = 1; group <= 4; group *= 2) {
-      const std::size_t groups = blocks.size() / group;
-      const Estimate e = jackknife(groups, [&](long without) {
-        double v2 = 0.0, centre = 0.0;
-        for (std::size_t b = 0; b < blocks.size(); ++b) {
-          if (without >= 0 && b / group == static_cast<std::size_t>(without)) continue;
-          v2 += blocks[b].strips.field(StripSums::v2_time)[s];
-          centre += blocks[b].strips.field(StripSums::centre_time)[s];
-        }
-        return v2 / (3.0 * centre);
-      });
-      if (group == 1) {
-        plain_error = e.error;
-        CHECK(T.value[s] == doctest::Approx(e.value).epsilon(1e-12));
-      }
-      largest_error = std::max(largest_error, e.error);
+  const std::size_t S = strips.x.size();
+  auto temperature = [&](long without, std::size_t s) {
+    double v2 = 0.0, centre = 0.0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      if (static_cast<long>(b) == without) continue;
+      v2 += blocks[b].strips.field(StripSums::v2_time)[s];
+      centre += blocks[b].strips.field(StripSums::centre_time)[s];
     }
-    CHECK(T.error[s] == doctest::Approx(largest_error).epsilon(1e-9));
-    CHECK(T.error[s] >= plain_error);
+    return v2 / (3.0 * centre);
+  };
+  std::vector<std::vector<double>> pseudo(S);
+  const double n = static_cast<double>(blocks.size());
+  for (std::size_t s = 0; s < S; ++s) {
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+      pseudo[s].push_back(n * temperature(-1, s) - (n - 1.0) * temperature(long(b), s));
+  }
+  const knudsen::md::TimeAverageErrors model = knudsen::md::time_average_errors(pseudo);
+  for (std::size_t s : rows) {
+    CHECK(T.value[s] == doctest::Approx(temperature(-1, s)).epsilon(1e-12));
+    CHECK(T.error[s] == doctest::Approx(model.standard_error[s]).epsilon(1e-9));
   }
 
   double chi2 = 0.0;

@@ -63,4 +63,15 @@ struct RunFile {
 };
 RunFile read_run_file(const std::string& path);
 
+// A single run file's raw blocks, for analysing them again with compute_results (e.g. its first
+// part as a shorter run): the scene, what the measurements collected (no time series), and the
+// collisions of the collection. `facts.collisions` counts the collection only (the file's
+// equilibration is not in the blocks). InputError naming the file when it has no blocks.
+struct RunBlocks {
+  Scene scene;
+  Collection collection;
+  RunFacts facts;
+};
+RunBlocks read_run_blocks(const std::string& path);
+
 }  // namespace knudsen::md

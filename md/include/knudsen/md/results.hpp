@@ -89,6 +89,19 @@ struct RunFacts {
 RunResults compute_results(const Scene& scene, const Measurements* measurements,
                            const RunFacts& facts);
 
+// What the measurements collected, on its own: compute_results needs nothing else, so that a run
+// file's blocks (read_run_blocks) can be analysed again, e.g. the first part of a long run as a
+// shorter run (bench/md_error_calibration).
+struct Collection {
+  Quantities quantities;
+  int strips = 0;
+  double strip_width = 1.0;  // engine units (d)
+  std::vector<Block> blocks;
+  std::vector<SeriesRow> series;
+};
+RunResults compute_results(const Scene& scene, const Collection& collection,
+                           const RunFacts& facts);
+
 // Jackknife standard error over blocks: `estimate(b)` is the estimate without block b, and
 // `estimate(-1)` the estimate from all of them.
 template <class Estimator>

@@ -80,7 +80,7 @@ struct Scene {
   int strips = 30;
   Quantities quantities;
   double series_every = 0.0;  // collisions per particle between time-series samples; 0 = none
-  int blocks = 64;            // blocks for block-averaged (jackknife) standard errors
+  int blocks = 1024;          // blocks of the collection for the standard errors (time_average_error.hpp)
 
   double cell_size = 0.0;         // target cell width in d; 0 = automatic
   double collapse_time = 1.0e-6;  // TC model t_c in units of d / sqrt(T_unit / m)

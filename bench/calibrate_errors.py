@@ -1,0 +1,178 @@
+#!/usr/bin/python3
+"""Are knudsen md's standard errors right? Reported errors against the scatter of independent seeds.
+
+    /usr/bin/python3 bench/calibrate_errors.py --build build --runs out/calibration   # runs and report
+    /usr/bin/python3 bench/calibrate_errors.py --build build --runs out/calibration --report-only
+
+Runs each scene (the paper's Figs. 2, 5, 7, 8c by default) with SEEDS independent seeds, each
+for the scene's equilibration and then 32,000 collisions per particle of collection with 16,384
+blocks, and cuts from every run file the runs of 2,000, 4,000, ..., 32,000 collisions per
+particle that it holds: its first stretch of each length is exactly a run of that length (same
+equilibration; 1,024 blocks of the same collision counts), the later stretches are runs of that
+length started later (bench/md_error_calibration computes the engine's own results on each).
+
+For each scene, length and quantity it reports the ratio of the reported standard error to the
+actual scatter, r = sqrt(mean reported se^2 / variance over runs), pooled over the interior
+strips for profiles (sum over strips of both). r = 1 when the errors are right. Two estimates:
+  - seeds: the first stretch of every seed (independent runs, the test the issue asks for);
+  - stretches: every stretch of every seed (many more runs at the short lengths; consecutive
+    stretches are nearly independent, their correlation over the system's relaxation time,
+    tens to hundreds of collisions per particle, being small against 2,000).
+The uncertainty of r (68%) is from resampling the seeds (a bootstrap over seeds, which keeps the
+correlation between the strips of one run and between the stretches of one seed).
+
+Writes docs/accuracy/calibration.json; bench/accuracy_vs_time.py puts the table in
+docs/accuracy-vs-time.md (section 3).
+"""
+import argparse
+import concurrent.futures
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+LENGTHS = [2000, 4000, 8000, 16000, 32000]
+PROFILE = ["nu", "T", "q", "q_kin", "q_coll", "gamma"]
+GLOBAL = ["T_mean", "Z", "pressure", "collision_rate", "heat_flux_wall_low", "heat_flux_wall_high",
+          "dissipation_rate"]
+
+
+def scene_text(figure, seed, collect, blocks):
+    text = open(os.path.join(ROOT, "examples", "paper", f"{figure}.toml")).read()
+    text = re.sub(r"^seed = .*$", f"seed = {seed}", text, flags=re.M)
+    text = re.sub(r"^collect = .*$", f"collect = {collect}", text, flags=re.M)
+    text = re.sub(r"^blocks = .*\n", "", text, flags=re.M)
+    return text.replace("[measure]\n", f"[measure]\nblocks = {blocks}\n")
+
+
+def run_seeds(args):
+    os.makedirs(args.runs, exist_ok=True)
+    knudsen = os.path.join(args.build, "cli", "knudsen")
+    jobs = []
+    for seed in range(1, args.seeds + 1):
+        for figure in args.figures:
+            name = os.path.join(args.runs, f"{figure}-seed{seed}")
+            if os.path.exists(name + ".h5"):
+                continue
+            with open(name + ".toml", "w") as f:
+                f.write(scene_text(figure, 1000 + seed, max(LENGTHS), 16 * 1024))
+            jobs.append([knudsen, "md", name + ".toml", "-o", name + ".h5", "--checkpoint", "0"])
+
+    def one(command):
+        r = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if r.returncode != 0:
+            raise RuntimeError(f"{' '.join(command)}: {r.stderr[-1000:]}")
+        return command[2]
+
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        for done in pool.map(one, jobs):
+            print(f"calibrate_errors: ran {done}", file=sys.stderr)
+
+
+def stretches(args, figure):
+    binary = os.path.join(args.build, "bench", "md_error_calibration")
+    files = sorted(os.path.join(args.runs, f) for f in os.listdir(args.runs)
+                   if f.startswith(figure + "-seed") and f.endswith(".h5"))
+    out = subprocess.run([binary, ",".join(str(L) for L in LENGTHS)] + files,
+                         stdout=subprocess.PIPE, text=True, check=True).stdout
+    return [json.loads(line) for line in out.splitlines()]
+
+
+def ratio(values, errors, groups, rng, draws=400):
+    """r and its bootstrap 68% interval over `groups` (one label per run: its seed).
+
+    values, errors: runs x points (NaN where undefined)."""
+    def r_of(idx):
+        v, e = values[idx], errors[idx]
+        ok = np.all(np.isfinite(v), axis=0) & np.all(np.isfinite(e), axis=0)
+        var = np.var(v[:, ok], axis=0, ddof=1)
+        se2 = np.mean(e[:, ok] ** 2, axis=0)
+        return math.sqrt(se2.sum() / var.sum()) if var.sum() > 0 else float("nan")
+
+    r = r_of(np.arange(len(values)))
+    labels = sorted(set(groups))
+    by = {g: [i for i, h in enumerate(groups) if h == g] for g in labels}
+    boot = []
+    for _ in range(draws):
+        pick = rng.choice(labels, size=len(labels), replace=True)
+        idx = np.concatenate([by[g] for g in pick])
+        if len(set(pick)) < 2 and len(idx) < 3:
+            continue
+        boot.append(r_of(idx))
+    lo, hi = np.nanpercentile(boot, [16, 84]) if boot else (float("nan"),) * 2
+    return r, lo, hi
+
+
+def analyse(args):
+    rng = np.random.default_rng(20261221)
+    results = {"lengths": LENGTHS, "figures": {}}
+    for figure in args.figures:
+        rows = stretches(args, figure)
+        if not rows:
+            continue
+        seeds = sorted({r["seed"] for r in rows})
+        interior = [i for i, w in enumerate(rows[0]["wall_adjacent"]) if not w]
+        fig = {"seeds": len(seeds), "table": {}}
+        for L in LENGTHS:
+            at = [r for r in rows if r["length"] == L]
+            if not at:
+                continue
+            entry = {}
+            for method, runs in (("seeds", [r for r in at if r["stretch"] == 0]), ("stretches", at)):
+                if len(runs) < 3:
+                    continue
+                groups = [r["seed"] for r in runs] if method == "seeds" else [r["seed"] for r in runs]
+                if method == "seeds":  # each run its own group
+                    groups = list(range(len(runs)))
+                cell = {"runs": len(runs)}
+                for q in PROFILE + ["energy_balance_residual"]:
+                    if q not in runs[0]["strips"]:
+                        continue
+                    v = np.array([[np.nan if x is None else x for x in r["strips"][q][0]] for r in runs])[:, interior]
+                    e = np.array([[np.nan if x is None else x for x in r["strips"][q][1]] for r in runs])[:, interior]
+                    if not np.any(np.nan_to_num(e) > 0):
+                        continue
+                    cell[q] = ratio(v, e, groups, rng)
+                for q in GLOBAL:
+                    if runs[0]["global"].get(q) is None:
+                        continue
+                    v = np.array([[r["global"][q][0]] for r in runs], dtype=float)
+                    e = np.array([[np.nan if r["global"][q][1] is None else r["global"][q][1]] for r in runs])
+                    cell[q] = ratio(v, e, groups, rng)
+                entry[method] = cell
+            fig["table"][str(L)] = entry
+        results["figures"][figure] = fig
+    return results
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
+    parser.add_argument("--runs", default=os.path.join(ROOT, "out", "calibration"))
+    parser.add_argument("--figures", nargs="+", default=["fig2", "fig5", "fig7", "fig8c"])
+    parser.add_argument("--seeds", type=int, default=12)
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--report-only", action="store_true", help="analyse the existing run files")
+    parser.add_argument("--output", default=os.path.join(ROOT, "docs", "accuracy", "calibration.json"))
+    args = parser.parse_args()
+    if not args.report_only:
+        run_seeds(args)
+    results = analyse(args)
+    with open(args.output + ".tmp", "w") as f:
+        json.dump(results, f, indent=1)
+    os.replace(args.output + ".tmp", args.output)
+    for figure, fig in results["figures"].items():
+        print(f"{figure} ({fig['seeds']} seeds): reported/actual")
+        for L, entry in fig["table"].items():
+            for method, cell in entry.items():
+                parts = [f"{q} {v[0]:.2f}" for q, v in cell.items() if q != "runs"]
+                print(f"  {L:>6} {method:9s} ({cell['runs']:3d} runs): " + ", ".join(parts))
+
+
+if __name__ == "__main__":
+    main()

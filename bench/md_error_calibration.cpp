@@ -1,0 +1,129 @@
+// The standard errors knudsen md reports, for runs of several lengths cut from long ones.
+//
+//   md_error_calibration [--blocks B] LENGTH[,LENGTH...] RUN.h5 [RUN.h5 ...]
+//
+// A run file of C collisions per particle holds C/L consecutive stretches of L collisions per
+// particle; the first is exactly a run of length L (same equilibration, and with B blocks of the
+// same collision counts, up to the rounding of a boundary, when the file has a multiple of B
+// blocks in it), the others are runs of that length started later. For each stretch this prints
+// one JSON line with every value and standard error compute_results gives (the engine's own
+// estimator, not a copy of it): bench/calibrate_errors.py compares them with the scatter of
+// independent seeds.
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "knudsen/md/output.hpp"
+#include "knudsen/md/results.hpp"
+
+using namespace knudsen::md;
+
+namespace {
+
+GlobalTotals add(GlobalTotals a, const GlobalTotals& b) {
+  a.pair_collisions += b.pair_collisions;
+  a.virial += b.virial;
+  a.kinetic_energy_time += b.kinetic_energy_time;
+  a.x_sum_time += b.x_sum_time;
+  a.energy_lost += b.energy_lost;
+  for (int side = 0; side < 2; ++side) {
+    a.wall_energy[side] += b.wall_energy[side];
+    a.wall_hits[side] += b.wall_hits[side];
+  }
+  a.duration += b.duration;
+  return a;
+}
+
+// blocks [from, from + count) merged into `groups` runs of consecutive blocks
+std::vector<Block> regroup(const std::vector<Block>& blocks, std::size_t from, std::size_t count,
+                           std::size_t groups, int strips) {
+  std::vector<Block> out(groups);
+  for (std::size_t g = 0; g < groups; ++g) {
+    Block& merged = out[g];
+    merged.strips.reset(strips);
+    const std::size_t a = from + g * count / groups, b = from + (g + 1) * count / groups;
+    merged.start = blocks[a].start;
+    merged.end = blocks[b - 1].end;
+    for (std::size_t k = a; k < b; ++k) {
+      merged.global = add(merged.global, blocks[k].global);
+      for (std::size_t i = 0; i < merged.strips.data.size(); ++i)
+        merged.strips.data[i] += blocks[k].strips.data[i];
+    }
+  }
+  return out;
+}
+
+nlohmann::json estimate(const std::optional<Estimate>& e) {
+  if (!e) return nullptr;
+  return {e->value, std::isfinite(e->error) ? nlohmann::json(e->error) : nlohmann::json(nullptr)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t blocks_per_run = 1024;
+  int arg = 1;
+  if (arg + 1 < argc && std::string(argv[arg]) == "--blocks") {
+    blocks_per_run = std::stoul(argv[arg + 1]);
+    arg += 2;
+  }
+  if (argc - arg < 2) {
+    std::cerr << "usage: md_error_calibration [--blocks B] LENGTH[,LENGTH...] RUN.h5 ...\n";
+    return 2;
+  }
+  std::vector<double> lengths;
+  std::stringstream list(argv[arg++]);
+  for (std::string item; std::getline(list, item, ',');) lengths.push_back(std::stod(item));
+  try {
+    for (; arg < argc; ++arg) {
+      const std::string path = argv[arg];
+      const RunBlocks run = read_run_blocks(path);
+      const std::size_t B = run.collection.blocks.size();
+      const double N = static_cast<double>(run.scene.N);
+      const double total = 2.0 * static_cast<double>(run.facts.collect_collisions) / N;
+      for (double length : lengths) {
+        const auto per_stretch = static_cast<std::size_t>(std::llround(double(B) * length / total));
+        if (per_stretch < 4 || per_stretch > B) continue;
+        for (std::size_t k = 0; (k + 1) * per_stretch <= B; ++k) {
+          Collection c = run.collection;
+          c.blocks = regroup(run.collection.blocks, k * per_stretch, per_stretch,
+                             std::min(per_stretch, blocks_per_run), c.strips);
+          RunFacts facts;
+          for (const Block& b : c.blocks)
+            facts.collect_collisions += static_cast<std::uint64_t>(std::llround(b.global.pair_collisions));
+          facts.collisions = facts.collect_collisions;
+          const RunResults r = compute_results(run.scene, c, facts);
+          nlohmann::json j;
+          j["file"] = path;
+          j["seed"] = run.scene.seed;
+          j["length"] = length;
+          j["stretch"] = k;
+          j["blocks"] = c.blocks.size();
+          j["wall_adjacent"] = r.strips.wall_adjacent;
+          for (const auto& column : r.strips.columns) {
+            j["strips"][column.name] = {column.value, column.error};
+          }
+          j["global"]["T_mean"] = estimate(r.T_mean);
+          j["global"]["Z"] = estimate(r.Z);
+          j["global"]["pressure"] = estimate(r.pressure);
+          j["global"]["collision_rate"] = estimate(r.collision_rate);
+          j["global"]["heat_flux_wall_low"] = estimate(r.heat_flux_wall_low);
+          j["global"]["heat_flux_wall_high"] = estimate(r.heat_flux_wall_high);
+          j["global"]["dissipation_rate"] = estimate(r.dissipation_rate);
+          j["warnings"] = r.warnings;
+          std::cout << j.dump() << '\n';
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "md_error_calibration: " << e.what() << '\n';
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,142 @@
+// The standard error of a time average from its block series (md/time_average_error.hpp),
+// against processes whose variance of the mean is known exactly.
+//
+// Each case draws 200 independent series and compares the root mean square of the reported
+// errors with the true standard deviation of the mean, σ_true: an unbiased variance gives
+// √(mean SE²)/σ_true = 1. The ratio's sampling spread over 200 draws is about 1/√(2 × 200 ×
+// (effective groups)/...) — a few per cent (printed with `-s`) — and the method has a bias of its
+// own where a run holds few correlation times; the tolerance ±12% covers both for these cases
+// (n/τ ≥ 40) with room, and a variance estimate off by a quarter (ratio 0.87 or 1.12 in SE)
+// fails it. The cases are the shapes the MD shows: white (ν, Z), positively correlated (T, the
+// mean temperature: the slow energy mode between thermal walls), and anti-correlated with a
+// bounded integral (q: q_block = w − ΔE/t with the energy between a strip and a wall bounded).
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "knudsen/md/time_average_error.hpp"
+
+using knudsen::md::time_average_error;
+using knudsen::md::time_average_errors;
+
+namespace {
+
+// x_b = AR(1) with ρ and unit innovations, stationary from the first block.
+std::vector<double> ar1(std::size_t n, double rho, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss;
+  std::vector<double> x(n);
+  x[0] = gauss(rng) / std::sqrt(1.0 - rho * rho);
+  for (std::size_t b = 1; b < n; ++b) x[b] = rho * x[b - 1] + gauss(rng);
+  return x;
+}
+
+// Var of the mean of n values of a stationary AR(1) with unit innovations:
+// (σ²/n) [1 + 2 Σ_{k<n} (1 − k/n) ρ^k], σ² = 1/(1 − ρ²).
+double ar1_variance_of_mean(std::size_t n, double rho) {
+  double sum = 1.0;
+  for (std::size_t k = 1; k < n; ++k)
+    sum += 2.0 * (1.0 - double(k) / double(n)) * std::pow(rho, double(k));
+  return sum / (1.0 - rho * rho) / double(n);
+}
+
+double rms_ratio(std::size_t n, std::vector<double> (*draw)(std::size_t, std::mt19937_64&),
+                 double truth, std::uint64_t seed, int draws = 200) {
+  std::mt19937_64 rng(seed);
+  double sum = 0.0;
+  for (int k = 0; k < draws; ++k) {
+    const double se = time_average_error(draw(n, rng));
+    sum += se * se;
+  }
+  return std::sqrt(sum / draws) / std::sqrt(truth);
+}
+
+}  // namespace
+
+TEST_CASE("time-average error: white noise gives sigma/sqrt(n)") {
+  auto white = [](std::size_t n, std::mt19937_64& rng) {
+    std::normal_distribution<double> gauss(3.0, 2.0);
+    std::vector<double> x(n);
+    for (double& v : x) v = gauss(rng);
+    return x;
+  };
+  const double ratio = rms_ratio(1024, white, 4.0 / 1024.0, 11);
+  MESSAGE("white noise, n = 1024: reported/true = " << ratio);
+  CHECK(std::abs(ratio - 1.0) < 0.12);
+}
+
+TEST_CASE("time-average error: positively correlated blocks (AR(1), tau = 6 blocks, plus white)") {
+  auto draw = [](std::size_t n, std::mt19937_64& rng) {
+    std::normal_distribution<double> gauss;
+    std::vector<double> x = ar1(n, std::exp(-1.0 / 6.0), rng);
+    for (double& v : x) v += 1.5 * gauss(rng);
+    return x;
+  };
+  const std::size_t n = 1024;
+  const double truth = ar1_variance_of_mean(n, std::exp(-1.0 / 6.0)) + 2.25 / double(n);
+  const double ratio = rms_ratio(n, draw, truth, 12);
+  MESSAGE("AR(1) tau = 6 + white, n = 1024: reported/true = " << ratio);
+  CHECK(std::abs(ratio - 1.0) < 0.12);
+  // plain block averaging over single blocks would be far too small: the series' own variance
+  // over n is below the truth by the factor 1 + 2τ-ish
+  std::mt19937_64 rng(13);
+  const std::vector<double> x = draw(n, rng);
+  double mean = 0.0, ss = 0.0;
+  for (double v : x) mean += v / double(n);
+  for (double v : x) ss += (v - mean) * (v - mean);
+  CHECK(std::sqrt(ss / double(n - 1) / double(n)) < 0.7 * std::sqrt(truth));
+}
+
+TEST_CASE("time-average error: anti-correlated blocks with a bounded integral (a heat flux)") {
+  // x_b = w_b − (E_{b+1} − E_b): white w plus the increments of a bounded AR(1) E (τ = 4 blocks,
+  // variance σ_E² = 16/(1 − ρ²)); the mean telescopes, Var = σ_w²/n + 2 σ_E² (1 − ρ^n)/n².
+  auto draw = [](std::size_t n, std::mt19937_64& rng) {
+    std::normal_distribution<double> gauss;
+    std::vector<double> E = ar1(n + 1, std::exp(-1.0 / 4.0), rng);
+    std::vector<double> x(n);
+    for (std::size_t b = 0; b < n; ++b) x[b] = gauss(rng) - 4.0 * (E[b + 1] - E[b]);
+    return x;
+  };
+  const std::size_t n = 1024;
+  const double rho = std::exp(-1.0 / 4.0);
+  const double sigma_E2 = 16.0 / (1.0 - rho * rho);
+  const double truth = 1.0 / double(n) + 2.0 * sigma_E2 * (1.0 - std::pow(rho, double(n))) /
+                                             (double(n) * double(n));
+  const double ratio = rms_ratio(n, draw, truth, 14);
+  MESSAGE("bounded-integral flux, n = 1024: reported/true = " << ratio);
+  CHECK(std::abs(ratio - 1.0) < 0.12);
+  // the blocks' own scatter overstates it several times: what block averaging reported before
+  std::mt19937_64 rng(15);
+  const std::vector<double> x = draw(n, rng);
+  double mean = 0.0, ss = 0.0;
+  for (double v : x) mean += v / double(n);
+  for (double v : x) ss += (v - mean) * (v - mean);
+  CHECK(std::sqrt(ss / double(n - 1) / double(n)) > 2.0 * std::sqrt(truth));
+}
+
+TEST_CASE("time-average error: series share the correlation time; constant series have none") {
+  std::mt19937_64 rng(16);
+  const double rho = std::exp(-1.0 / 8.0);
+  std::vector<std::vector<double>> series;
+  for (int s = 0; s < 10; ++s) {
+    std::vector<double> x = ar1(1024, rho, rng);
+    for (double& v : x) v *= 1.0 + 0.3 * s;
+    series.push_back(x);
+  }
+  series.push_back(std::vector<double>(1024, 2.5));
+  const auto e = time_average_errors(series);
+  REQUIRE(e.standard_error.size() == 11);
+  CHECK(e.standard_error.back() == 0.0);
+  // the shared τ comes out near 8 blocks (one exponential is exact for AR(1)); within 30%
+  CHECK(e.correlation_time == doctest::Approx(8.0).epsilon(0.3));
+  CHECK_FALSE(e.at_bound);
+  // errors scale with their series' amplitude
+  CHECK(e.standard_error[9] / e.standard_error[0] == doctest::Approx(3.7).epsilon(0.25));
+  // a correlation time as long as the run is flagged, not silently trusted
+  std::vector<double> slow = ar1(256, std::exp(-1.0 / 200.0), rng);
+  CHECK(time_average_errors({slow}).at_bound);
+  // too short to say anything
+  CHECK(std::isnan(time_average_error({1.0, 2.0, 3.0})));
+}
