@@ -47,7 +47,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(doctest REQUIRED)
-find_package(GSL 2 REQUIRED)  # statistics and fitting: md's standard errors, compare's detectors
 # MPI is optional, at build time and at run time: without it (or with KNUDSEN_MPI=OFF) replicas and
 # studies run in one process; with it, the executable still runs alone without mpirun and starts
 # MPI only when a launcher started it (parallel/communicator.hpp). The C API only.

@@ -1,3 +1,6 @@
+# GSL: the minimiser of the standard errors' model (time_average_error.cpp) and chi2 quantiles
+find_package(GSL 2 REQUIRED)
+
 # md/: the event-driven molecular-dynamics engine and its strip measurements (paper Section 2),
 # scenes (TOML), runs with checkpoints, and their output files (HDF5, CSV, JSON).
 # Wall laws register themselves from their own files; list new ones here.

@@ -157,8 +157,13 @@ def edge_cell(wall):
     if wall.get("error_edge") is None:
         note = wall.get("error_edge_note", "")
         return "none" + (f" ({note.split(':')[0]})" if note else "")
-    return (f"{wall['error_edge']:.3f} ± {wall['error_edge_uncertainty']:.3f} "
-            f"({wall['error_edge_lambda']:.1f} λ)")
+    sd = wall.get("error_edge_uncertainty")
+    if sd is None:  # an open interval: show it
+        low, high = (wall.get("error_edge_interval") or [None, None])[:2]
+        spread = f"95%: {fmt(low)}–{fmt(high)}"
+    else:
+        spread = f"± {sd:.3f}"
+    return f"{wall['error_edge']:.3f} {spread} ({wall['error_edge_lambda']:.1f} λ)"
 
 
 def figure_section(record, mode):
@@ -222,7 +227,8 @@ def edge_in_lambda(wall, method="error_edge"):
     """(edge, sigma) of `method` (error_edge or dTdx_edge) in units of lambda_wall, or None."""
     if wall.get(method) is None:
         return None
-    return wall[method] / wall["lambda_wall"], wall[method + "_uncertainty"] / wall["lambda_wall"]
+    sd = wall.get(method + "_uncertainty")  # None: the interval is open (unbounded)
+    return wall[method] / wall["lambda_wall"], (float("inf") if sd is None else sd / wall["lambda_wall"])
 
 
 def findings_section(result):

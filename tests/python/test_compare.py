@@ -96,7 +96,7 @@ def test_layer_reads_e_and_L_over_d_from_a_knudsen_md_profile(tmp):
     scene = tmp / "tiny.toml"
     scene.write_text((SAMPLE.parents[1] / "paper/fig7.toml").read_text()
                      .replace("equilibrate = 10000", "equilibrate = 20")
-                     .replace("collect = 10000", "collect = 40"))
+                     .replace("collect = 10000", "collect = 400"))  # 3 s: a run long enough for its layers to show
     cli("md", scene, "-o", tmp / "tiny.h5", "--csv", tmp / "tiny.csv")
     for path in (tmp / "tiny.h5", tmp / "tiny.csv"):
         expected = json.loads(cli("layer", "--input", path, "--json")[1])
