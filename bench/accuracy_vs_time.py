@@ -111,8 +111,9 @@ def plot_bvp(rows, out):
     axes[0].legend([Line2D([], [], color="gray", marker=markers[o], linestyle="-") for o in orders],
                    [f"collocation order {o}" for o in orders], fontsize=6, loc="lower left",
                    title="order (marker)", title_fontsize=6)
-    axes[0].set_title("(a)  BVP: true error against wall time, each tolerance a point", loc="left",
-                      fontsize=9)
+    tolerances = sorted({r["tol"] for r in rows if r.get("tol")}, reverse=True)
+    axes[0].set_title("(a)  BVP: true error against wall time; a point per tolerance ("
+                      + ", ".join(f"{t:g}" for t in tolerances) + ")", loc="left", fontsize=9)
     lo, hi = 1e-15, 1e-2
     axes[1].plot([lo, hi], [lo, hi], "k--", linewidth=0.8, label="estimate = true error")
     axes[1].set_xlabel("true error")
@@ -120,7 +121,8 @@ def plot_bvp(rows, out):
     axes[1].legend([Line2D([], [], color="gray", marker=markers[o], linestyle="none") for o in orders]
                    + [Line2D([], [], color="black", linestyle="--", linewidth=0.8)],
                    [f"collocation order {o}" for o in orders] + ["estimate = true error"],
-                   fontsize=6, loc="upper left")
+                   fontsize=6, loc="upper left", title="marker: order; colour: case, as in (a)",
+                   title_fontsize=6)
     axes[1].set_title("(b)  above the dashed line the estimate bounds the true error", loc="left",
                       fontsize=9)
     fig.tight_layout()

@@ -98,6 +98,64 @@ for c in ("interior", "nu_bvp_jump_jenkins", "T_bvp_jump_jenkins", "T_bvp_jump_f
           "T_error_percent_jump_jenkins", "nu_error_percent_jump_fitted_jenkins"):
     assert c in columns, (c, columns)
 PY
+# --- the figures draw what the summary says: its title, a panel letter on every panel, a legend
+# for every line (each (l/lambda)_wall line, the BVP lines as BVP solutions), and in (d) the edges
+# with their 95% intervals (an open end dotted to the largest edge tried, 0.5), the plateau band
+# and the masked points as crosses with a note. Edges, intervals and masked points are planted in
+# a copy of the first report's summary (its profile, cut from a BVP, has none).
+cp -r "$work/report" "$work/figures"
+$py - "$source_dir/compare" "$work/figures" "$work/jump-report" <<'PY' || fail "the figures do not show what the summary says"
+import json, os, sys
+sys.path.insert(0, sys.argv[1])
+import plot_report
+figures = {}
+plot_report.save = lambda fig, path: figures.__setitem__((os.path.dirname(path), os.path.basename(path)), fig)
+report, jump_report = sys.argv[2], sys.argv[3]
+path = os.path.join(report, "summary.json")
+s = json.load(open(path))
+s["title"] = "Fig. T: a test"
+layers = s["results"]["garzo-dufty"]["layers"]
+cold, hot = layers["walls"]["cold"], layers["walls"]["hot"]
+cold.update(error_edge=0.2, error_edge_interval=[0.15, 0.28])
+hot.update(error_edge=0.25, error_edge_interval=[0.2, None])
+cold.update(dTdx_edge=None, dTdx_edge_interval=None, dTdx_edge_p_value=0.5)
+layers["error_model"] = dict(plateau=[0.1, 0.0], plateau_covariance=[[0.01, 0.0], [0.0, 0.01]])
+x = plot_report.read_csv(os.path.join(report, "profiles.csv"))["x"]
+layers["error_masked_x"] = [x[10], x[11]]
+json.dump(s, open(path, "w"))
+plot_report.main(report)
+plot_report.main(jump_report)
+rules = [f"$(\\ell/\\lambda)_{{wall}}$ = {v} from the {w} wall" for v in ("2.5", "5.0") for w in ("cold", "hot")]
+
+fig = figures[(report, "profiles.png")]
+assert fig._suptitle.get_text() == "Fig. T: a test", fig._suptitle.get_text()
+a, b, c, d = fig.axes[:4]
+assert [ax.get_title(loc="left") for ax in (a, b, c, d)] == ["(a)", "(b)", "(c)", "(d)"]
+labels = [t.get_text() for t in fig.legends[0].get_texts()]
+for label in rules + ["detected edge, its 95% interval (grey: of dT/dx; dotted: open)",
+                      "interior plateau (fitted), its 95% band", "masked: |q| too small for a percentage"]:
+    assert label in labels, (label, labels)
+assert any(l.startswith("(d) Garzó & Dufty (1999): its $q_x$") for l in labels), labels
+assert [t.get_text() for t in a.get_legend().get_texts()][0] == "Garzó & Dufty (1999): BVP solution"
+lines = [list(map(float, l.get_xdata())) for l in d.get_lines()]
+assert [0.15, 0.28] in lines, lines  # the cold edge's interval
+assert [0.8, 0.75] in lines and [0.75, 0.5] in lines, lines  # the hot one's, open towards 0.5
+crosses = [l for l in d.get_lines() if l.get_marker() in ("x", "^", "v") and l.get_linestyle() == "None"]
+assert sorted(float(l.get_xdata()[0]) for l in crosses) == sorted([x[10], x[11]]), crosses
+assert d.collections, "no plateau band"
+assert any("masked" in t.get_text() for t in fig.texts), [t.get_text() for t in fig.texts]
+assert any(t.get_text() == "no layer (p = 0.5)" for t in c.texts), [t.get_text() for t in c.texts]
+
+fig = figures[(jump_report, "bvp.png")]
+assert [ax.get_title(loc="left") for ax in fig.axes[:2]] == ["(a)", "(b)"]
+labels = [t.get_text() for t in fig.legends[0].get_texts()]
+for label in rules:
+    assert label in labels, (label, labels)
+theory = [l for l in labels if l.startswith("Jenkins")]
+assert len(theory) == 3 and all(": BVP solution, " in l for l in theory), labels
+assert any("temperature-jump walls, fitted C = " in l for l in theory), labels
+PY
+
 # without the walls in the header: no full-domain BVP (said so), and --fit-jump is refused
 "$knudsen" compare --input "$work/profile.csv" --theory jenkins --e 0.9 --L-over-d 35 > "$work/nowalls.txt" 2>&1 \
   || fail "compare without walls failed"
