@@ -1,6 +1,11 @@
 // The standard errors knudsen md reports, for runs of several lengths cut from long ones.
 //
-//   md_error_calibration [--blocks B] LENGTH[,LENGTH...] RUN.h5 [RUN.h5 ...]
+//   md_error_calibration [--blocks B] [--merge-strips K] [--csv DIR] LENGTH[,LENGTH...] RUN.h5 ...
+//
+// --merge-strips K sums each K adjacent strips into one (every strip sum is additive), so that a
+// run with 30 strips also gives the profiles of 15, 10, 6, ... strips of the same collisions;
+// --csv DIR writes each stretch's profiles as `knudsen md --csv` does (DIR/<run>-L<length>-
+// s<stretch>-k<K>.csv), for `knudsen layer` (bench/layer_cost.py).
 //
 // A run file of C collisions per particle holds C/L consecutive stretches of L collisions per
 // particle; the first is exactly a run of length L (same equilibration, and with B blocks of the
@@ -64,13 +69,38 @@ nlohmann::json estimate(const std::optional<Estimate>& e) {
   return {e->value, std::isfinite(e->error) ? nlohmann::json(e->error) : nlohmann::json(nullptr)};
 }
 
+// each K adjacent strips summed into one
+Collection merge_strips(const Collection& c, int K) {
+  if (K == 1) return c;
+  Collection out = c;
+  out.strips = c.strips / K;
+  out.strip_width = c.strip_width * K;
+  for (Block& b : out.blocks) {
+    StripSums merged;
+    merged.reset(out.strips);
+    for (int f = 0; f < StripSums::field_count; ++f)
+      for (int s = 0; s < out.strips * K; ++s) merged.field(f)[s / K] += b.strips.field(f)[s];
+    b.strips = std::move(merged);
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::size_t blocks_per_run = 1024;
+  int merge = 1;
+  std::string csv_dir;
   int arg = 1;
-  if (arg + 1 < argc && std::string(argv[arg]) == "--blocks") {
-    blocks_per_run = std::stoul(argv[arg + 1]);
+  while (arg + 1 < argc && std::string(argv[arg]).rfind("--", 0) == 0) {
+    const std::string option = argv[arg];
+    if (option == "--blocks") blocks_per_run = std::stoul(argv[arg + 1]);
+    else if (option == "--merge-strips") merge = std::stoi(argv[arg + 1]);
+    else if (option == "--csv") csv_dir = argv[arg + 1];
+    else {
+      std::cerr << "md_error_calibration: unknown option " << option << '\n';
+      return 2;
+    }
     arg += 2;
   }
   if (argc - arg < 2) {
@@ -83,7 +113,14 @@ int main(int argc, char** argv) {
   try {
     for (; arg < argc; ++arg) {
       const std::string path = argv[arg];
-      const RunBlocks run = read_run_blocks(path);
+      RunBlocks run = read_run_blocks(path);
+      if (merge < 1 || run.collection.strips % merge != 0) {
+        std::cerr << "md_error_calibration: --merge-strips " << merge << " does not divide the "
+                  << run.collection.strips << " strips of " << path << '\n';
+        return 2;
+      }
+      run.collection = merge_strips(run.collection, merge);
+      run.scene.strips = run.collection.strips;
       const std::size_t B = run.collection.blocks.size();
       const double N = static_cast<double>(run.scene.N);
       const double total = 2.0 * static_cast<double>(run.facts.collect_collisions) / N;
@@ -100,7 +137,16 @@ int main(int argc, char** argv) {
           facts.collisions = facts.collect_collisions;
           const RunResults r = compute_results(run.scene, c, facts);
           nlohmann::json j;
+          if (!csv_dir.empty()) {
+            const std::string stem = path.substr(path.find_last_of('/') + 1);
+            const std::string csv = csv_dir + "/" + stem.substr(0, stem.rfind('.')) + "-L" +
+                                    std::to_string(std::llround(length)) + "-s" +
+                                    std::to_string(k) + "-k" + std::to_string(merge) + ".csv";
+            write_profiles_csv(csv, run.scene, r);
+            j["csv"] = csv;
+          }
           j["file"] = path;
+          j["strips_merged"] = merge;
           j["seed"] = run.scene.seed;
           j["length"] = length;
           j["stretch"] = k;

@@ -36,7 +36,7 @@ std::vector<std::string> profile_comments(const Scene& scene) {
           "(the x = 0 wall's T if it has one, otherwise the initial T)",
           1.0 / scene.box.x, scene.temperature_unit),
       "q = q_kin (eq 4) + q_coll (eqs 5-6, k from particle 1 to 2: (dE2 - dE1) D k_x / (2 V dt)); "
-      "*_se: standard errors from block averaging (jackknife)",
+      "*_se: standard errors of the time averages (modelled from the blocks' jackknife pseudo-values: docs/md.md, Standard errors)",
   };
 }
 
