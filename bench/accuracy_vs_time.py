@@ -347,6 +347,7 @@ def md_section(args, out, work):
             replicas[str(length)] = seed_scatter(same)
         return dict(nu_bar=nu_bar, rows=rows, seed_scatter=replicas, seeds=seeds)
 
+
     # the two systems side by side, one core each (each run is single-threaded)
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
         systems = list(pool.map(system, (0.05, 0.15)))
@@ -393,7 +394,7 @@ def md_section(args, out, work):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "md.png"), dpi=120)
     plt.close(fig)
-    return dict(systems=systems, costs=costs, fits=fits, equilibrate=equilibrate, short=short,
+    return dict(systems=systems, costs=costs, fits=fits, equilibrate=equilibrate, short=short, estimator="model",
                 repeats=repeats, parallel=2)
 
 
@@ -404,6 +405,103 @@ def needed_seconds(fit, target):
     if not fit or fit["p"] >= 0:
         return None
     return (target / fit["a"]) ** (1.0 / fit["p"])
+
+
+CALIBRATION_PROFILE = ["nu", "T", "q", "q_kin", "q_coll", "gamma"]
+CALIBRATION_GLOBAL = ["T_mean", "Z", "pressure", "collision_rate", "heat_flux_wall_low",
+                      "heat_flux_wall_high", "dissipation_rate"]
+
+
+def calibration_lines(accuracy_dir):
+    """Section 3a from accuracy/calibration.json (bench/calibrate_errors.py), if present."""
+    path = os.path.join(accuracy_dir, "calibration.json")
+    if not os.path.exists(path):
+        return []
+    c = json.load(open(path))
+    L = ["### 3a. Are the standard errors right? Reported against the scatter of independent seeds", ""]
+    L.append("From `/usr/bin/python3 bench/calibrate_errors.py --build build --runs out/calibration` "
+             "(accuracy/calibration.json): each scene run with independent seeds, each for the "
+             "scene's equilibration and then 32,000 collisions per particle with 16,384 blocks; from "
+             "every run the stretches of 2,000 … 32,000 collisions per particle are cut, the first of "
+             "each length being exactly a run of that length with the default 1,024 blocks, and the "
+             "engine's own `compute_results` gives each stretch's values and errors "
+             "(bench/md_error_calibration). Cell: r = √(mean reported se² / variance over the runs), "
+             "pooled over the interior strips for profiles; 1 when the errors are right, the issue's "
+             "goal 0.8–1.25. In brackets r ± its standard error, a jackknife over seeds (deleting one seed at a time keeps "
+             "the correlation between the strips of one run). **seeds**: the first stretch of each "
+             "seed (independent runs of that length); **stretches**: every stretch of every seed "
+             "(at the short lengths many more runs; consecutive stretches are nearly independent, the "
+             "system's correlation times being tens to hundreds of collisions per particle).")
+    L.append("")
+
+    def cell(v):
+        if v is None:
+            return "—"
+        r, lo, hi = v
+        flag = "" if 0.8 <= r <= 1.25 else " ⚠"
+        return f"{r:.2f} [{lo:.2f}–{hi:.2f}]{flag}"
+
+    for title, names in (("profiles (interior strips)", CALIBRATION_PROFILE),
+                         ("global quantities", CALIBRATION_GLOBAL)):
+        L.append(f"**{title}**")
+        L.append("")
+        L.append("| scene | collisions per particle | runs | " + " | ".join(names) + " |")
+        L.append("|---|---|---|" + "---|" * len(names))
+        for figure, fig in c["figures"].items():
+            for length, entry in fig["table"].items():
+                for method in ("seeds", "stretches"):
+                    cellset = entry.get(method)
+                    if not cellset or (method == "stretches" and cellset["runs"] == entry.get("seeds", {}).get("runs")):
+                        continue
+                    L.append(f"| {figure} ({fig['seeds']} seeds) | {int(length):,} ({method}) | "
+                             f"{cellset['runs']} | " + " | ".join(cell(cellset.get(q)) for q in names) + " |")
+        L.append("")
+    inside = total = 0
+    for fig in c["figures"].values():
+        for entry in fig["table"].values():
+            for method, cellset in entry.items():
+                for q, v in cellset.items():
+                    if q == "runs" or not isinstance(v, list):
+                        continue
+                    total += 1
+                    inside += 0.8 <= v[0] <= 1.25
+    L.append(f"{inside} of {total} cells lie in 0.8–1.25 (⚠ marks the others; with 8 seeds a single "
+             "global quantity's r has a sampling spread of about ±25%, so read the stretches rows "
+             "and the intervals).")
+    L.append("")
+    return L
+
+
+def layer_cost_lines(accuracy_dir):
+    """Section 3b from accuracy/layer-cost.json (bench/layer_cost.py), if present."""
+    path = os.path.join(accuracy_dir, "layer-cost.json")
+    if not os.path.exists(path):
+        return []
+    c = json.load(open(path))
+    L = ["### 3b. What a Knudsen-layer edge costs", "", "![layer edge cost](accuracy/layer-cost.png)", ""]
+    L.append("From `/usr/bin/python3 bench/layer_cost.py --build build --runs out/calibration` "
+             "(accuracy/layer-cost.json): the stretches of section 3a's runs through `knudsen layer "
+             "--theory jenkins` (the change-point detector), also with 2, 3 or 5 adjacent strips "
+             "merged (15, 10, 6 strips of the same collisions). MD time = pair collisions of the "
+             "stretch / the engine's speed measured on this machine for the scene "
+             + ", ".join(f"({k}: {v['speed'] / 1e6:.2f} M pair collisions/s, N = {v['N']:,})"
+                         for k, v in c["figures"].items())
+             + "; every row is a set of runs of that length, nothing extrapolated. "
+             "*reported sd*: the median of the detector's 1-sd edge uncertainties (where its interval "
+             "is closed); *scatter*: the standard deviation of the detected edges over the runs.")
+    L.append("")
+    L.append("| scene | wall | strips | collisions per particle | MD time | edges found | reported sd (L) | "
+             "reported sd (λ_wall) | scatter of edges (L) | open intervals |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|")
+    f = lambda v, d=3: "—" if v is None else f"{v:.{d}f}"  # noqa: E731
+    for figure, fig in c["figures"].items():
+        for r in fig["table"]:
+            lam = (r["reported_sd"] / r["lambda_wall"]) if r["reported_sd"] and r["lambda_wall"] else None
+            L.append(f"| {figure} | {r['wall']} | {r['strips']} | {r['length']:,} | {r['md_seconds']:.0f} s | "
+                     f"{r['found']}/{r['runs']} | {f(r['reported_sd'])} | {f(lam, 2)} | "
+                     f"{f(r['scatter_sd'])} | {r['open_intervals']} |")
+    L.append("")
+    return L
 
 
 def report(results, path, quick):
@@ -515,6 +613,17 @@ def report(results, path, quick):
 
     L.append("## 3. Molecular dynamics")
     L.append("")
+    L += calibration_lines(os.path.join(os.path.dirname(path), "accuracy"))
+    L += layer_cost_lines(os.path.join(os.path.dirname(path), "accuracy"))
+    L.append("### 3c. Standard errors against run length")
+    L.append("")
+    if m.get("estimator") != "model":
+        L.append("*These rows were measured with the previous estimator (block averaging with the "
+                 "blocking analysis' largest error, before commit f7628be), whose q errors were too "
+                 "large and short runs' T errors too small — section 3a calibrates the current one. "
+                 "`bench/accuracy_vs_time.py --sections md` refreshes them (about 20 minutes of one "
+                 "core).*")
+        L.append("")
     L.append("![MD standard errors](accuracy/md.png)")
     L.append("")
     L.append(f"Runs between thermal walls 1:2, e = 1, L/d = 35, 30 strips, all measurements (the two "

@@ -3,13 +3,16 @@
 
     /usr/bin/python3 bench/calibrate_errors.py --build build --runs out/calibration   # runs and report
     /usr/bin/python3 bench/calibrate_errors.py --build build --runs out/calibration --report-only
+    ... --seeds 4 --short-seeds 4 --more-runs DIR   # fewer long runs, short ones, earlier runs
 
-Runs each scene (the paper's Figs. 2, 5, 7, 8c by default) with SEEDS independent seeds, each
+Runs each scene (the paper's Figs. 2, 5, 7, 8c by default) with SEEDS independent long runs, each
 for the scene's equilibration and then 32,000 collisions per particle of collection with 16,384
-blocks, and cuts from every run file the runs of 2,000, 4,000, ..., 32,000 collisions per
-particle that it holds: its first stretch of each length is exactly a run of that length (same
-equilibration; 1,024 blocks of the same collision counts), the later stretches are runs of that
-length started later (bench/md_error_calibration computes the engine's own results on each).
+blocks (and SHORT_SEEDS short ones: 5,000 + 8,000 in 4,096 blocks), and cuts from every run file
+the runs of 2,000, 4,000, ..., 32,000 collisions per particle that it holds: its first stretch
+of each length is exactly a run of that length (same equilibration; 1,024 blocks of the same
+collision counts, knudsen md's default), the later stretches are runs of that length started
+later (bench/md_error_calibration computes the engine's own results on each). Stretches that
+are not exactly a default run (fewer than 1,024 blocks in them) are left out.
 
 For each scene, length and quantity it reports the ratio of the reported standard error to the
 actual scatter, r = sqrt(mean reported se^2 / variance over runs), pooled over the interior
@@ -18,7 +21,7 @@ strips for profiles (sum over strips of both). r = 1 when the errors are right. 
   - stretches: every stretch of every seed (many more runs at the short lengths; consecutive
     stretches are nearly independent, their correlation over the system's relaxation time,
     tens to hundreds of collisions per particle, being small against 2,000).
-The uncertainty of r (68%) is from resampling the seeds (a bootstrap over seeds, which keeps the
+The uncertainty of r (±1 sd) is a jackknife over seeds (delete one seed at a time, which keeps the
 correlation between the strips of one run and between the stretches of one seed).
 
 Writes docs/accuracy/calibration.json; bench/accuracy_vs_time.py puts the table in
@@ -37,30 +40,39 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LENGTHS = [2000, 4000, 8000, 16000, 32000]
+DEFAULT_BLOCKS = 1024  # knudsen md's [measure] blocks
 PROFILE = ["nu", "T", "q", "q_kin", "q_coll", "gamma"]
 GLOBAL = ["T_mean", "Z", "pressure", "collision_rate", "heat_flux_wall_low", "heat_flux_wall_high",
           "dissipation_rate"]
 
 
-def scene_text(figure, seed, collect, blocks):
+def scene_text(figure, seed, collect, blocks, equilibrate=None):
     text = open(os.path.join(ROOT, "examples", "paper", f"{figure}.toml")).read()
     text = re.sub(r"^seed = .*$", f"seed = {seed}", text, flags=re.M)
     text = re.sub(r"^collect = .*$", f"collect = {collect}", text, flags=re.M)
+    if equilibrate is not None:
+        text = re.sub(r"^equilibrate = .*$", f"equilibrate = {equilibrate}", text, flags=re.M)
     text = re.sub(r"^blocks = .*\n", "", text, flags=re.M)
     return text.replace("[measure]\n", f"[measure]\nblocks = {blocks}\n")
 
 
 def run_seeds(args):
+    """Long runs (seeds 1, 2, ...: the scene's equilibration, then 32,000 collisions per particle
+    in 16,384 blocks) and short ones (seeds 11, 12, ...: 5,000 of equilibration, many thermal
+    diffusion times across L, then 8,000 in 4,096 blocks), so that every length from 2,000 to
+    8,000 has long + short independent runs and 16,000 and 32,000 have the long ones."""
     os.makedirs(args.runs, exist_ok=True)
     knudsen = os.path.join(args.build, "cli", "knudsen")
     jobs = []
-    for seed in range(1, args.seeds + 1):
+    plan = [(s, max(LENGTHS), 16 * 1024, None) for s in range(1, args.seeds + 1)]
+    plan += [(10 + s, 8000, 4096, 5000) for s in range(1, args.short_seeds + 1)]
+    for seed, collect, blocks, equilibrate in plan:
         for figure in args.figures:
             name = os.path.join(args.runs, f"{figure}-seed{seed}")
             if os.path.exists(name + ".h5"):
                 continue
             with open(name + ".toml", "w") as f:
-                f.write(scene_text(figure, 1000 + seed, max(LENGTHS), 16 * 1024))
+                f.write(scene_text(figure, 1000 + seed, collect, blocks, equilibrate))
             jobs.append([knudsen, "md", name + ".toml", "-o", name + ".h5", "--checkpoint", "0"])
 
     def one(command):
@@ -75,18 +87,25 @@ def run_seeds(args):
 
 
 def stretches(args, figure):
+    """Every stretch of every run of `figure` in the run directories that is exactly a run of its
+    length as knudsen md makes it by default (1,024 blocks); a stretch of a run with fewer
+    blocks in it (an earlier run with 2,048 blocks over 32,000 collisions per particle holds
+    16,000 and 32,000 exactly, shorter ones with fewer blocks) is left out."""
     binary = os.path.join(args.build, "bench", "md_error_calibration")
-    files = sorted(os.path.join(args.runs, f) for f in os.listdir(args.runs)
-                   if f.startswith(figure + "-seed") and f.endswith(".h5"))
+    files = sorted(os.path.join(d, f) for d in args.more_runs + [args.runs] if os.path.isdir(d)
+                   for f in os.listdir(d) if f.startswith(figure + "-seed") and f.endswith(".h5"))
     out = subprocess.run([binary, ",".join(str(L) for L in LENGTHS)] + files,
                          stdout=subprocess.PIPE, text=True, check=True).stdout
-    return [json.loads(line) for line in out.splitlines()]
+    rows = [json.loads(line) for line in out.splitlines()]
+    return [r for r in rows if r["blocks"] == DEFAULT_BLOCKS]
 
 
-def ratio(values, errors, groups, rng, draws=400):
-    """r and its bootstrap 68% interval over `groups` (one label per run: its seed).
+def ratio(values, errors, groups, rng=None):
+    """r and r ± its jackknife standard error over `groups` (one label per run: its seed).
 
-    values, errors: runs x points (NaN where undefined)."""
+    values, errors: runs x points (NaN where undefined). Deleting one group at a time keeps the
+    correlation between the strips of one run and between the stretches of one seed; unlike a
+    bootstrap, it does not shrink the variance of few runs by repeating them."""
     def r_of(idx):
         v, e = values[idx], errors[idx]
         ok = np.all(np.isfinite(v), axis=0) & np.all(np.isfinite(e), axis=0)
@@ -96,16 +115,12 @@ def ratio(values, errors, groups, rng, draws=400):
 
     r = r_of(np.arange(len(values)))
     labels = sorted(set(groups))
-    by = {g: [i for i, h in enumerate(groups) if h == g] for g in labels}
-    boot = []
-    for _ in range(draws):
-        pick = rng.choice(labels, size=len(labels), replace=True)
-        idx = np.concatenate([by[g] for g in pick])
-        if len(set(pick)) < 2 and len(idx) < 3:
-            continue
-        boot.append(r_of(idx))
-    lo, hi = np.nanpercentile(boot, [16, 84]) if boot else (float("nan"),) * 2
-    return r, lo, hi
+    G = len(labels)
+    if G < 3:
+        return r, float("nan"), float("nan")
+    partial = np.array([r_of(np.array([i for i, h in enumerate(groups) if h != g])) for g in labels])
+    se = math.sqrt((G - 1) / G * np.sum((partial - partial.mean()) ** 2))
+    return r, r - se, r + se
 
 
 def analyse(args):
@@ -117,7 +132,8 @@ def analyse(args):
             continue
         seeds = sorted({r["seed"] for r in rows})
         interior = [i for i, w in enumerate(rows[0]["wall_adjacent"]) if not w]
-        fig = {"seeds": len(seeds), "table": {}}
+        fig = {"seeds": len(seeds), "table": {},
+               "runs": sorted({(r["file"].split("/")[-1], r["seed"]) for r in rows})}
         for L in LENGTHS:
             at = [r for r in rows if r["length"] == L]
             if not at:
@@ -154,8 +170,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", default=os.path.join(ROOT, "build"))
     parser.add_argument("--runs", default=os.path.join(ROOT, "out", "calibration"))
+    parser.add_argument("--more-runs", nargs="*", default=[],
+                        help="further directories of run files (figN-seedS.h5) to analyse")
     parser.add_argument("--figures", nargs="+", default=["fig2", "fig5", "fig7", "fig8c"])
-    parser.add_argument("--seeds", type=int, default=12)
+    parser.add_argument("--seeds", type=int, default=8, help="long runs per scene")
+    parser.add_argument("--short-seeds", type=int, default=0, help="short runs per scene")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--report-only", action="store_true", help="analyse the existing run files")
     parser.add_argument("--output", default=os.path.join(ROOT, "docs", "accuracy", "calibration.json"))

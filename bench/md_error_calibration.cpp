@@ -94,9 +94,12 @@ int main(int argc, char** argv) {
   int arg = 1;
   while (arg + 1 < argc && std::string(argv[arg]).rfind("--", 0) == 0) {
     const std::string option = argv[arg];
-    if (option == "--blocks") blocks_per_run = std::stoul(argv[arg + 1]);
-    else if (option == "--merge-strips") merge = std::stoi(argv[arg + 1]);
-    else if (option == "--csv") csv_dir = argv[arg + 1];
+    if (option == "--blocks")
+      blocks_per_run = std::stoul(argv[arg + 1]);
+    else if (option == "--merge-strips")
+      merge = std::stoi(argv[arg + 1]);
+    else if (option == "--csv")
+      csv_dir = argv[arg + 1];
     else {
       std::cerr << "md_error_calibration: unknown option " << option << '\n';
       return 2;
@@ -133,7 +136,8 @@ int main(int argc, char** argv) {
                              std::min(per_stretch, blocks_per_run), c.strips);
           RunFacts facts;
           for (const Block& b : c.blocks)
-            facts.collect_collisions += static_cast<std::uint64_t>(std::llround(b.global.pair_collisions));
+            facts.collect_collisions +=
+                static_cast<std::uint64_t>(std::llround(b.global.pair_collisions));
           facts.collisions = facts.collect_collisions;
           const RunResults r = compute_results(run.scene, c, facts);
           nlohmann::json j;

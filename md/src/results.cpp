@@ -52,9 +52,8 @@ struct BlockSums {
   }
   double strip(long without, int field, int s) const {
     const double total = strip_total.field(field)[s];
-    return without < 0
-               ? total
-               : total - blocks[static_cast<std::size_t>(without)]->strips.field(field)[s];
+    return without < 0 ? total
+                       : total - blocks[static_cast<std::size_t>(without)]->strips.field(field)[s];
   }
 };
 
@@ -76,13 +75,26 @@ std::vector<double> pseudo_values(std::size_t blocks, Estimator&& estimate) {
 // the system's correlation time), from the model of their blocking curves
 // (time_average_error.hpp). `name` and the block length (collisions per particle) go into a
 // warning when the run is too short for the model to measure the correlation time.
+// The finest time scale the model of the block series sees, in collisions per particle. Below
+// it a heat flux's blocks carry a fast anti-correlated part (sound crossing the strips: a lag-one
+// autocorrelation of −0.6 between blocks of 2 collisions per particle) whose integral is bounded
+// and adds only O(1/n²) to the variance of the run's mean; fitted with the same single
+// exponential as the slower exchange of energy with the walls, it left that slower part to look
+// like white noise and made q's errors up to twice too large on runs of 2,000 collisions per
+// particle (Fig. 7: reported/actual 2.05 with every scale, 1.08–1.15 from 8, 16 or 32 onwards;
+// one seed's 16 stretches, bench/calibrate_errors.py). Between 8 and 32 the choice changes no
+// ratio by more than its noise; T's and ν's correlation times (tens of collisions per particle)
+// lie above it.
+constexpr double finest_scale = 16.0;
+
 std::vector<double> errors_of(const std::vector<std::vector<double>>& series,
                               const std::string& name, double block_length,
                               std::vector<std::string>& warnings) {
   if (series.empty() || series.front().size() < 4) {
     return std::vector<double>(series.size(), std::numeric_limits<double>::quiet_NaN());
   }
-  const TimeAverageErrors e = time_average_errors(series);
+  const TimeAverageErrors e = time_average_errors(
+      series, static_cast<std::size_t>(std::max(1.0, finest_scale / block_length)));
   if (e.at_bound) {
     warnings.push_back(fmt::format(
         "{}: the correlation time is at least an eighth of the collection ({:.0f} collisions per "
@@ -145,8 +157,8 @@ std::vector<std::size_t> StripProfiles::reported() const {
 RunResults compute_results(const Scene& scene, const Measurements* measurements,
                            const RunFacts& facts) {
   if (!measurements) return compute_results(scene, Collection{}, facts);
-  Collection c{measurements->quantities(), measurements->strip_count(),
-               measurements->strip_width(), measurements->blocks(), measurements->series()};
+  Collection c{measurements->quantities(), measurements->strip_count(), measurements->strip_width(),
+               measurements->blocks(), measurements->series()};
   return compute_results(scene, c, facts);
 }
 
@@ -207,8 +219,8 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
                     B));
   }
   // collisions per particle per block (blocks hold equal numbers of pair collisions)
-  const double block_length = 2.0 * static_cast<double>(facts.collect_collisions) / N /
-                              static_cast<double>(B);
+  const double block_length =
+      2.0 * static_cast<double>(facts.collect_collisions) / N / static_cast<double>(B);
 
   // ---- global quantities, each with its own model of its block series
   auto global = [&](const std::string& name, auto&& f) {
@@ -219,10 +231,12 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
                   .front();
     return e;
   };
-  out.T_mean = global(
-      "T_mean", [&](const GlobalTotals& g) { return 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration); });
+  out.T_mean = global("T_mean", [&](const GlobalTotals& g) {
+    return 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration);
+  });
   if (scene.walls) {
-    out.x_cm = global("x_cm", [&](const GlobalTotals& g) { return g.x_sum_time / (N * g.duration) / Lx; });
+    out.x_cm =
+        global("x_cm", [&](const GlobalTotals& g) { return g.x_sum_time / (N * g.duration) / Lx; });
     out.heat_flux_wall_low = global("heat_flux_wall_low", [&](const GlobalTotals& g) {
       return g.wall_energy[0] / (area * g.duration) * Lx * Lx * Lx;
     });
@@ -242,16 +256,18 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
     out.pressure = global("pressure", [&](const GlobalTotals& g) {
       return (2.0 * g.kinetic_energy_time + g.virial) / (3.0 * volume * g.duration) * Lx * Lx * Lx;
     });
-    out.collision_rate = global(
-        "collision_rate", [&](const GlobalTotals& g) { return 2.0 * g.pair_collisions / (N * g.duration) * Lx; });
+    out.collision_rate = global("collision_rate", [&](const GlobalTotals& g) {
+      return 2.0 * g.pair_collisions / (N * g.duration) * Lx;
+    });
     // The exact identity of elastic hard spheres in equilibrium, ω = 6 (Z − 1) √T / (d √π), as a
     // residual with its own error (ω and Z are correlated; the jackknife accounts for it).
-    out.collision_rate_identity_residual = global("collision_rate_identity_residual", [&](const GlobalTotals& g) {
-      const double omega = 2.0 * g.pair_collisions / (N * g.duration);
-      const double Z = 1.0 + g.virial / (2.0 * g.kinetic_energy_time);
-      const double T = 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration);
-      return (omega - 6.0 * (Z - 1.0) * std::sqrt(T) / std::sqrt(std::numbers::pi)) * Lx;
-    });
+    out.collision_rate_identity_residual =
+        global("collision_rate_identity_residual", [&](const GlobalTotals& g) {
+          const double omega = 2.0 * g.pair_collisions / (N * g.duration);
+          const double Z = 1.0 + g.virial / (2.0 * g.kinetic_energy_time);
+          const double T = 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration);
+          return (omega - 6.0 * (Z - 1.0) * std::sqrt(T) / std::sqrt(std::numbers::pi)) * Lx;
+        });
   }
 
   // ---- steady state: linear trends of T and x_cm over the collection

@@ -27,7 +27,7 @@ struct Levels {
   std::vector<std::vector<double>> observed;  // [level][series]: w_j
 };
 
-Levels haar_levels(const std::vector<std::vector<double>>& series) {
+Levels haar_levels(const std::vector<std::vector<double>>& series, std::size_t finest) {
   Levels levels;
   const std::size_t n = series.front().size();
   std::vector<std::vector<double>> prefix(series.size(), std::vector<double>(n + 1, 0.0));
@@ -38,7 +38,7 @@ Levels haar_levels(const std::vector<std::vector<double>>& series) {
     mean /= static_cast<double>(n);
     for (std::size_t b = 0; b < n; ++b) prefix[s][b + 1] = prefix[s][b] + (series[s][b] - mean);
   }
-  for (std::size_t t = 1; 2 * t <= n; t *= 2) {
+  for (std::size_t t = finest; 2 * t <= n; t *= 2) {
     const std::size_t m = n / (2 * t);
     std::vector<double> w(series.size());
     for (std::size_t s = 0; s < series.size(); ++s) {
@@ -220,7 +220,8 @@ double best_log_tau(Problem& problem, double lo, double hi, bool& at_bound) {
 
 }  // namespace
 
-TimeAverageErrors time_average_errors(const std::vector<std::vector<double>>& series) {
+TimeAverageErrors time_average_errors(const std::vector<std::vector<double>>& series,
+                                      std::size_t finest_scale) {
   TimeAverageErrors out;
   out.standard_error.assign(series.size(), 0.0);
   if (series.empty()) return out;
@@ -229,13 +230,17 @@ TimeAverageErrors time_average_errors(const std::vector<std::vector<double>>& se
     out.standard_error.assign(series.size(), std::numeric_limits<double>::quiet_NaN());
     return out;
   }
-  const Levels levels = haar_levels(series);
+  // the finest scale a power of 2, and coarse enough to leave at least four scales
+  std::size_t finest = 1;
+  while (2 * finest <= finest_scale && 32 * finest <= n) finest *= 2;
+  const Levels levels = haar_levels(series, finest);
   Problem problem{&levels, static_cast<double>(n), {}};
   for (std::size_t s = 0; s < series.size(); ++s) {
     if (levels.observed.front()[s] > 0.0) problem.active.push_back(s);
   }
   if (problem.active.empty()) return out;
-  const double lo = std::log(0.5), hi = std::log(static_cast<double>(n) / 8.0);
+  const double lo = std::log(0.5 * static_cast<double>(finest));
+  const double hi = std::log(static_cast<double>(n) / 8.0);
   const double log_tau = hi > lo ? best_log_tau(problem, lo, hi, out.at_bound) : lo;
   out.correlation_time = std::exp(log_tau);
   const Design d = design(levels, out.correlation_time);

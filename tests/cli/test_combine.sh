@@ -4,7 +4,7 @@
 # scatter check's factor where the runs scatter more than their errors say.
 source "$(dirname "$0")/common.sh" "$@"
 for seed in 1 2; do
-  sed -e 's/^equilibrate = .*/equilibrate = 50/' -e 's/^collect = .*/collect = 200/' \
+  sed -e 's/^equilibrate = .*/equilibrate = 50/' -e 's/^collect = .*/collect = 1000/' \
       -e "s/^seed = .*/seed = $seed/" "$source_dir/examples/paper/fig7.toml" > "$work/run$seed.toml"
   "$knudsen" md "$work/run$seed.toml" -o "$work/run$seed.h5" --csv "$work/run$seed.csv" 2> /dev/null \
     || fail "md seed $seed failed"
@@ -38,7 +38,8 @@ for i in range(len(a["x"])):
         se = f[q] * ((a[q + "_se"][i] ** 2 + b[q + "_se"][i] ** 2) ** 0.5) / 2
         assert abs(c[q + "_se"][i] - se) <= 1e-3 * se, (q, i)  # the header's factor: 3 decimals
 # sqrt(sa^2 + sb^2)/2 is 1/sqrt(2) of one run's when sa = sb; the runs' own errors scatter by
-# ~10% (64 blocks), so the median ratio lies within 0.707 +- 0.1
+# ~9% (the model of the blocks sees 63 degrees of freedom above its finest scale of 16 collisions
+# per particle in a run of 1,000), so the median ratio lies within 0.707 +- 0.1
 ratio = statistics.median(c["T_se"][i] / f["T"] / a["T_se"][i] for i in range(len(a["x"])))
 assert 0.6 < ratio < 0.82, ratio
 PY

@@ -102,8 +102,8 @@ TEST_CASE("time-average error: anti-correlated blocks with a bounded integral (a
   const std::size_t n = 1024;
   const double rho = std::exp(-1.0 / 4.0);
   const double sigma_E2 = 16.0 / (1.0 - rho * rho);
-  const double truth = 1.0 / double(n) + 2.0 * sigma_E2 * (1.0 - std::pow(rho, double(n))) /
-                                             (double(n) * double(n));
+  const double truth =
+      1.0 / double(n) + 2.0 * sigma_E2 * (1.0 - std::pow(rho, double(n))) / (double(n) * double(n));
   const double ratio = rms_ratio(n, draw, truth, 14);
   MESSAGE("bounded-integral flux, n = 1024: reported/true = " << ratio);
   CHECK(std::abs(ratio - 1.0) < 0.12);
@@ -139,4 +139,46 @@ TEST_CASE("time-average error: series share the correlation time; constant serie
   CHECK(time_average_errors({slow}).at_bound);
   // too short to say anything
   CHECK(std::isnan(time_average_error({1.0, 2.0, 3.0})));
+}
+
+TEST_CASE("time-average error: a fast bounded part below the finest scale is absorbed") {
+  // x_b = w_b − 6 (E_{b+1} − E_b) + slow AR(1): a heat flux's fast ringing (E with τ = 0.7
+  // blocks, its integral bounded) on top of a positively correlated part (τ = 20 blocks). The
+  // truth is the sum of the three parts' variances of the mean (independent). Fitted from
+  // scale 8 on, the fast part is part of the block means and one exponential describes the rest.
+  const std::size_t n = 2048;
+  const double rho_fast = std::exp(-1.0 / 0.7), rho_slow = std::exp(-1.0 / 20.0);
+  auto draw = [&](std::size_t m, std::mt19937_64& rng) {
+    std::normal_distribution<double> gauss;
+    std::vector<double> E = ar1(m + 1, rho_fast, rng), S = ar1(m, rho_slow, rng);
+    std::vector<double> x(m);
+    for (std::size_t b = 0; b < m; ++b) x[b] = gauss(rng) - 6.0 * (E[b + 1] - E[b]) + 0.3 * S[b];
+    return x;
+  };
+  const double sigma_E2 = 36.0 / (1.0 - rho_fast * rho_fast);
+  const double truth =
+      1.0 / double(n) +
+      2.0 * sigma_E2 * (1.0 - std::pow(rho_fast, double(n))) / (double(n) * double(n)) +
+      0.09 * ar1_variance_of_mean(n, rho_slow);
+  auto ratio_from = [&](std::size_t finest) {
+    std::mt19937_64 rng(17);
+    double sum = 0.0;
+    const int draws = 200;
+    for (int k = 0; k < draws; ++k) {
+      const double se = time_average_errors({draw(n, rng)}, finest).standard_error.front();
+      sum += se * se;
+    }
+    return std::sqrt(sum / draws / truth);
+  };
+  const double ratio = ratio_from(8), every_scale = ratio_from(1);
+  MESSAGE("fast bounded + slow, n = 2048: reported/true = " << ratio << " from scale 8, "
+                                                            << every_scale << " from scale 1");
+  CHECK(std::abs(ratio - 1.0) < 0.12);
+  // fitted at every scale, the one exponential goes to the fast part and misses the slow one
+  CHECK(every_scale < 0.8);
+  // the finest scale is kept coarse enough for four scales: asking for more than n/16 is n/16
+  std::mt19937_64 rng2(18);
+  const std::vector<double> x = draw(64, rng2);
+  CHECK(time_average_errors({x}, 1000).standard_error.front() ==
+        time_average_errors({x}, 4).standard_error.front());
 }

@@ -108,7 +108,9 @@ TEST_CASE("thermal walls, e = 1: uniform heat flux, closed energy balance, Ensko
   };
   // The reported T errors are the model of md/time_average_error.hpp applied to the jackknife
   // pseudo-values of every strip's T, all strips together (they share the correlation time):
-  // recomputed here from the raw blocks, independently of results.cpp's sums.
+  // recomputed here from the raw blocks, independently of results.cpp's sums. (Its 64 blocks are
+  // 47 collisions per particle each, longer than results.cpp's finest scale: every Haar scale is
+  // used, as by default.)
   const ProfileColumn& T = *strips.find("T");
   REQUIRE(blocks.size() == 64);
   const std::size_t S = strips.x.size();

@@ -53,8 +53,11 @@ struct TimeAverageErrors {
 };
 
 // `series[s][b]`: block b's value of series s (all of the same length n ≥ 4); their means are
-// the estimates. A series with no variance has error 0.
-TimeAverageErrors time_average_errors(const std::vector<std::vector<double>>& series);
+// the estimates. A series with no variance has error 0. `finest_scale` (blocks, rounded down to a
+// power of 2, and kept at most n/16): the finest Haar scale the model is fitted to; faster
+// fluctuations are taken as part of the block means (md/results.cpp says which scale and why).
+TimeAverageErrors time_average_errors(const std::vector<std::vector<double>>& series,
+                                      std::size_t finest_scale = 1);
 
 // One series.
 double time_average_error(const std::vector<double>& series);
