@@ -10,8 +10,9 @@
 //     same 100 points each solved from scratch;
 //   - a map of 100 × 100 points (ν̄ from 0.05 to 0.15 by rows, e from 0.9 to 1 along a row, at
 //     T_H/T_C = 2) through conduction::sweep_grid: in all and per point (once per run).
-// Times are wall-clock around the library calls (no output); mesh nodes and Newton iterations a
-// point beside them.
+// Times are wall-clock around the library calls (no output), with the process's CPU time beside
+// them (CLOCK_PROCESS_CPUTIME_ID: what a loaded machine's waits for a core leave out); mesh nodes
+// and Newton iterations a point beside them.
 //
 //   build/bench/bvp_sweep one-sweep K
 //
@@ -25,6 +26,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <deque>
 #include <vector>
 
@@ -42,9 +44,28 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
+
+// Wall and CPU time since it was made.
+struct Stopwatch {
+  Clock::time_point wall_start = Clock::now();
+  double cpu_start = cpu_seconds();
+  double wall() const { return std::chrono::duration<double>(Clock::now() - wall_start).count(); }
+  double cpu() const { return cpu_seconds() - cpu_start; }
+};
+
+// Medians of repeated runs, wall and CPU, per unit of work.
+struct Runs {
+  std::vector<double> wall, cpu;
+  void add(const Stopwatch& watch, double per) {
+    wall.push_back(watch.wall() / per);
+    cpu.push_back(watch.cpu() / per);
+  }
+};
 
 conduction::Parameters parameters(const char* theory, double nu_bar, double e, double ratio) {
   conduction::Parameters p;
@@ -97,14 +118,15 @@ int main(int argc, char** argv) {
   for (const char* theory : {"garzo-dufty", "jenkins"}) {
     const auto fig8a = parameters(theory, 0.15, 0.99, 1.0);
     conduction::solve(fig8a, options);  // warm-up
-    std::vector<double> runs;
+    Runs runs;
     for (int r = 0; r < repeats; ++r) {
       constexpr int solves = 200;
-      const auto start = Clock::now();
+      const Stopwatch watch;
       for (int k = 0; k < solves; ++k) conduction::solve(fig8a, options);
-      runs.push_back(seconds_since(start) / solves);
+      runs.add(watch, solves);
     }
-    std::printf("warm Fig. 8a solve (%s): %.1f us\n", theory, 1e6 * median(runs));
+    std::printf("warm Fig. 8a solve (%s): %.1f us (CPU %.1f us)\n", theory, 1e6 * median(runs.wall),
+                1e6 * median(runs.cpu));
   }
 
   std::vector<double> e_values;
@@ -112,19 +134,19 @@ int main(int argc, char** argv) {
   const auto base = parameters("garzo-dufty", 0.05, 0.9, 2.0);
   const auto points = conduction::sweep_points(base, "e", e_values);
   {
-    std::vector<double> swept, scratch;
+    Runs swept, scratch;
     Counts sweep_counts, scratch_counts;
     for (int r = 0; r < repeats; ++r) {
       Counts counts;
-      auto start = Clock::now();
+      const Stopwatch sweep_watch;
       conduction::sweep(
           points, options,
           [&](std::size_t, const conduction::Parameters&, const conduction::Result* result,
               const SolverError*) { counts.add(result); });
-      swept.push_back(seconds_since(start) / points.size());
+      swept.add(sweep_watch, points.size());
       sweep_counts = counts;
       counts = {};
-      start = Clock::now();
+      const Stopwatch scratch_watch;
       for (const auto& p : points) {
         try {
           const auto result = conduction::solve(p, options);
@@ -133,18 +155,19 @@ int main(int argc, char** argv) {
           counts.add(nullptr);
         }
       }
-      scratch.push_back(seconds_since(start) / points.size());
+      scratch.add(scratch_watch, points.size());
       scratch_counts = counts;
     }
-    const auto report = [](const char* what, double seconds, const Counts& c) {
+    const auto report = [](const char* what, const Runs& runs, const Counts& c) {
       std::printf(
-          "%s: %.1f us a point, %.1f mesh nodes, %.2f Newton iterations a point, %g failed\n", what,
-          1e6 * seconds, c.nodes / (c.points - c.failed), c.newton / (c.points - c.failed),
-          c.failed);
+          "%s: %.1f us a point (CPU %.1f us), %.1f mesh nodes, %.2f Newton iterations a point, %g "
+          "failed\n",
+          what, 1e6 * median(runs.wall), 1e6 * median(runs.cpu), c.nodes / (c.points - c.failed),
+          c.newton / (c.points - c.failed), c.failed);
     };
-    report("sweep e = 0.9:1.0:100 (nu-bar 0.05, ratio 2), each point from those before",
-           median(swept), sweep_counts);
-    report("the same points, each from scratch", median(scratch), scratch_counts);
+    report("sweep e = 0.9:1.0:100 (nu-bar 0.05, ratio 2), each point from those before", swept,
+           sweep_counts);
+    report("the same points, each from scratch", scratch, scratch_counts);
   }
 
   {
@@ -155,16 +178,16 @@ int main(int argc, char** argv) {
       }
     }
     Counts counts;
-    const auto start = Clock::now();
+    const Stopwatch watch;
     conduction::sweep_grid(
         map, 100, options,
         [&](std::size_t, const conduction::Parameters&, const conduction::Result* result,
             const SolverError*) { counts.add(result); });
-    const double seconds = seconds_since(start);
+    const double seconds = watch.wall(), cpu = watch.cpu();
     std::printf(
-        "map 100 x 100 (nu-bar 0.05:0.15 by e 0.9:1.0, ratio 2): %.2f s, %.1f us a point, "
-        "%.1f mesh nodes, %.2f Newton iterations a point, %g failed\n",
-        seconds, 1e6 * seconds / map.size(), counts.nodes / (counts.points - counts.failed),
+        "map 100 x 100 (nu-bar 0.05:0.15 by e 0.9:1.0, ratio 2): %.2f s (CPU %.2f s), %.1f us a "
+        "point, %.1f mesh nodes, %.2f Newton iterations a point, %g failed\n",
+        seconds, cpu, 1e6 * seconds / map.size(), counts.nodes / (counts.points - counts.failed),
         counts.newton / (counts.points - counts.failed), counts.failed);
   }
 }

@@ -10,10 +10,14 @@ prints, as medians over REPEATS runs:
     L/d = 35 (Garzo-Dufty): from Python (knudsen.sweep), from the CLI (`knudsen bvp --sweep`,
     the process's wall time, and the solve time it reports), and the same points each from scratch;
   - a 100 x 100 map from Python (knudsen.solve_grid).
+Each time is wall-clock with the CPU time beside it (time.process_time for this process, the
+child's rusage for the CLI's): on a loaded machine the CPU times leave out the waits for a core
+(not the slowdown of a shared cache), so their ratios are the better measure there.
 """
 
 import argparse
 import re
+import resource
 import statistics
 import subprocess
 import time
@@ -30,10 +34,34 @@ median = statistics.median
 
 
 def warm_cpp():
+    """{theory: (wall, CPU)} seconds of bench/bvp_sweep's warm Fig. 8a solve."""
     out = subprocess.run([f"{args.build}/bench/bvp_sweep", "3"], capture_output=True, text=True,
                          check=True).stdout
-    return {m.group(1): float(m.group(2)) * 1e-6
-            for m in re.finditer(r"warm Fig. 8a solve \((\S+)\): ([0-9.]+) us", out)}
+    return {m.group(1): (float(m.group(2)) * 1e-6, float(m.group(3)) * 1e-6)
+            for m in re.finditer(r"warm Fig. 8a solve \((\S+)\): ([0-9.]+) us \(CPU ([0-9.]+) us\)",
+                                 out)}
+
+
+def children_cpu():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+class Watch:
+    """Wall and CPU seconds since it was made."""
+    def __init__(self):
+        self.wall0, self.cpu0 = time.perf_counter(), time.process_time()
+
+    def read(self):
+        return time.perf_counter() - self.wall0, time.process_time() - self.cpu0
+
+
+def us(t):
+    return f"{1e6 * t[0]:.1f} us (CPU {1e6 * t[1]:.1f})"
+
+
+def medians(pairs):
+    return median(p[0] for p in pairs), median(p[1] for p in pairs)
 
 
 print("## Fig. 8a (tol 1e-6, order 6): the Python call against the C++ solve")
@@ -43,51 +71,56 @@ for theory in ("garzo-dufty", "jenkins"):
     knudsen.solve_bvp(**case)  # warm-up
     calls, inside = [], []
     for _ in range(args.repeats):
-        solves, wall, seconds = 200, 0.0, 0.0
+        solves, seconds = 200, 0.0
+        watch = Watch()
         for _ in range(solves):
-            start = time.perf_counter()
-            s = knudsen.solve_bvp(**case)
-            wall += time.perf_counter() - start
-            seconds += s.seconds
-        calls.append(wall / solves)
+            seconds += knudsen.solve_bvp(**case).seconds
+        wall, cpu = watch.read()
+        calls.append((wall / solves, cpu / solves))
         inside.append(seconds / solves)
-    call, solve = median(calls), median(inside)
-    print(f"{theory}: knudsen.solve_bvp {1e6 * call:.1f} us a call; the solve inside it "
-          f"{1e6 * solve:.1f} us: overhead {1e6 * (call - solve):.1f} us = "
-          f"{100 * (call - solve) / solve:.1f}%; C++ loop (bench/bvp_sweep) {1e6 * cpp[theory]:.1f} us: "
-          f"{100 * (call - cpp[theory]) / cpp[theory]:+.1f}%")
+    call, solve = medians(calls), median(inside)
+    c = cpp[theory]
+    print(f"{theory}: knudsen.solve_bvp {us(call)} a call; the solve inside it (wall) "
+          f"{1e6 * solve:.1f} us: {100 * (call[0] - solve) / solve:+.1f}%; C++ loop "
+          f"(bench/bvp_sweep) {us(c)}: {100 * (call[0] - c[0]) / c[0]:+.1f}% wall, "
+          f"{100 * (call[1] - c[1]) / c[1]:+.1f}% CPU")
 
 print("\n## The sweep e = 0.9:1.0:100 (nu_bar 0.05, T_H/T_C 2, L/d 35, Garzo-Dufty), per point")
 values = [0.9 + (1.0 - 0.9) * k / 99 for k in range(100)]  # the CLI's points
 case = dict(theory="garzo-dufty", nu_bar=0.05, ratio=2, L_over_d=35)
-python, cli_wall, cli_solves, scratch = [], [], [], []
+python, cli_process, cli_solves, scratch = [], [], [], []
 command = [f"{args.build}/cli/knudsen", "bvp", "--theory", "garzo-dufty", "--nu-bar", "0.05",
            "--ratio", "2", "--L-over-d", "35", "--sweep", "e=0.9:1.0:100"]
 for _ in range(args.repeats):
-    start = time.perf_counter()
+    watch = Watch()
     knudsen.sweep("e", values, **case)
-    python.append((time.perf_counter() - start) / 100)
-    start = time.perf_counter()
+    wall, cpu = watch.read()
+    python.append((wall / 100, cpu / 100))
+    start, child_cpu = time.perf_counter(), children_cpu()
     done = subprocess.run(command, capture_output=True, text=True, check=True)
-    cli_wall.append((time.perf_counter() - start) / 100)
+    cli_process.append(((time.perf_counter() - start) / 100, (children_cpu() - child_cpu) / 100))
     cli_solves.append(float(re.search(r"failed, ([0-9.]+) ms", done.stderr).group(1)) * 1e-3 / 100)
-    start = time.perf_counter()
+    watch = Watch()
     for e in values:
         knudsen.solve_bvp(e=e, **case)
-    scratch.append((time.perf_counter() - start) / 100)
+    wall, cpu = watch.read()
+    scratch.append((wall / 100, cpu / 100))
 fig8a = cpp["garzo-dufty"]
-for name, t in [("knudsen.sweep (Python)", median(python)),
-                ("knudsen bvp --sweep, the process's wall time", median(cli_wall)),
-                ("knudsen bvp --sweep, the solves it reports", median(cli_solves)),
-                ("each point from scratch (knudsen.solve_bvp)", median(scratch))]:
-    print(f"{name}: {1e6 * t:.1f} us a point = {t / fig8a:.2f} x a warm Fig. 8a solve (C++)")
+for name, t in [("knudsen.sweep (Python)", medians(python)),
+                ("knudsen bvp --sweep, the whole process", medians(cli_process)),
+                ("knudsen bvp --sweep, the solves it reports (wall)", (median(cli_solves), None)),
+                ("each point from scratch (knudsen.solve_bvp)", medians(scratch))]:
+    cpu = f" (CPU {1e6 * t[1]:.1f} = {t[1] / fig8a[1]:.2f} x)" if t[1] is not None else ""
+    print(f"{name}: {1e6 * t[0]:.1f} us a point = {t[0] / fig8a[0]:.2f} x a warm Fig. 8a solve "
+          f"(C++){cpu}")
 
 print("\n## A map of 100 x 100 points (nu_bar 0.05:0.15 by e 0.9:1.0, T_H/T_C 2)")
 maps = []
 for _ in range(max(1, args.repeats // 3)):
-    start = time.perf_counter()
+    watch = Watch()
     g = knudsen.solve_grid("nu_bar", np.linspace(0.05, 0.15, 100), "e", np.linspace(0.9, 1, 100),
                            theory="garzo-dufty", ratio=2, L_over_d=35)
-    maps.append(time.perf_counter() - start)
-print(f"knudsen.solve_grid: {median(maps):.2f} s ({1e6 * median(maps) / 1e4:.1f} us a point), "
+    maps.append(watch.read())
+wall, cpu = medians(maps)
+print(f"knudsen.solve_grid: {wall:.2f} s (CPU {cpu:.2f} s; {1e6 * wall / 1e4:.1f} us a point), "
       f"{len(g.failures)} failed, largest error estimate {np.nanmax(g.error_estimate):.1e}")
