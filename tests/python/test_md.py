@@ -51,6 +51,9 @@ def test_a_run_is_knudsen_mds_bit_for_bit(tmp):
     cli("md", scene, "-o", tmp / "cli.h5", "--csv", tmp / "cli.csv", "--series", tmp / "s.csv",
         "--summary", tmp / "summary.json")
     result = knudsen.md.run(scene, progress=False, output=tmp / "py.h5")
+    for name in ("x", "nu", "T", "q", "T_se", "q_se", "nu_se"):  # numpy arrays, *_se included
+        assert isinstance(result.profiles[name], np.ndarray) and result.profiles[name].ndim == 1
+    assert isinstance(result.series["T"], np.ndarray) and isinstance(result.summary, dict)
     same_profiles(result.profiles, read_csv((tmp / "cli.csv").read_text()))
     same_profiles(result.series, read_csv((tmp / "s.csv").read_text()))
     import json
