@@ -52,6 +52,13 @@ add_test(NAME cli_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare.s
                                   $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})
 add_test(NAME examples_reproduce COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_reproduce.sh
                                          $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})
+# reproduce.py's statistics (examples/paper/paper_stats.py) on synthetic data with known answers;
+# Debian's python3 (numpy, scipy), as reproduce.py itself
+add_test(NAME examples_paper_stats
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_paper_stats.py)
+set_tests_properties(examples_paper_stats PROPERTIES
+                     ENVIRONMENT "KNUDSEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 add_test(NAME cli_combine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_combine.sh
                                   $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR})
 

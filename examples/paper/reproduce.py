@@ -1,18 +1,24 @@
 #!/usr/bin/python3
-"""Reproduce the paper's Figures 2-8 end to end: MD, `knudsen layer`, `knudsen compare`, figures,
-and docs/paper-reproduction.md.
+"""Reproduce the paper's Figures 2-8 end to end: MD over several seeds, `knudsen layer`,
+`knudsen compare`, figures, and docs/paper-reproduction.md.
 
-    examples/paper/reproduce.py            # default lengths (a fraction of the paper's), minutes
-    examples/paper/reproduce.py --full     # the paper's run lengths
-    examples/paper/reproduce.py --figures fig7 --collect 200 --out /tmp/x   # a quick check
+    examples/paper/reproduce.py            # default: a quarter of the paper's data, 2 seeds
+    examples/paper/reproduce.py --full     # the paper's data length, 4 seeds
+    examples/paper/reproduce.py --figures fig7 --collect 400 --equilibrate 400 --out /tmp/x
 
-Each figure's scene (examples/paper/figN.toml) holds the paper's parameters and run lengths; the
-default mode scales the data collection to --fraction of it (and equilibration to at most 5,000
-collisions per particle, many times the thermal diffusion time across L). Runs go to
-OUT/<mode>/<figure>/ (OUT defaults to out/paper, which git ignores); the figures (PNG) and a
-results.json go to docs/paper/<mode>/, and docs/paper-reproduction.md is regenerated from the
-results.json of every mode that has been run. MD runs go --jobs at a time (default: the number
-of cores).
+Each figure's scene (examples/paper/figN.toml) holds the paper's parameters and run lengths. It is
+run as `knudsen md scene --replicas K` (K = --seeds: 4 with --full, 2 by default): K independent
+seeds, each equilibrated fully and each collecting 1/K of the scene's data length, so that the K
+seeds together collect the paper's length (or --fraction of it). When knudsen was built with MPI
+and mpirun exists, the seeds run under `mpirun -n --ranks` (default 2, the machine's cores) and
+one figure at a time; otherwise in one process, one seed after the other, --jobs figures at a
+time. Rank 0 combines the seeds with the scatter check (the combined CSV's header gives R per
+quantity). The default mode scales the data collection to --fraction (and equilibration to at
+most 5,000 collisions per particle, many times the thermal diffusion time across L).
+
+Runs go to OUT/<mode>/<figure>/ (OUT defaults to out/paper, which git ignores); the figures (PNG)
+and a results.json go to docs/paper/<mode>/, and docs/paper-reproduction.md is regenerated from
+the results.json of every mode that has been run (--report-only: from those alone, no MD).
 """
 import argparse
 import concurrent.futures
@@ -22,25 +28,29 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+import paper_stats  # noqa: E402  (examples/paper/paper_stats.py: the statistics of the verdicts)
 
 # What the paper says of each figure (captions and Section 4), and what we measure for it.
 FIGURES = {
     "fig2": dict(caption="e = 1, ν̄ = 0.05 (1/Kn = 10.5), T_H/T_C = 2, L/d = 35",
                  paper="q_x error a few percent in the interior, rising quickly past ~10% towards "
                        "both walls; the rise and the abrupt change of dT/dx coincide with "
-                       "(ℓ/λ)_wall = 2.5 at each wall"),
+                       "(ℓ/λ)_wall = 2.5 at each wall; dT/dx has a local minimum at x/L = 0.75; "
+                       "q_x is uniform"),
     "fig3": dict(caption="e = 1, ν̄ = 0.1 (1/Kn = 21.0), T_H/T_C = 2, L/d = 35",
                  paper="as Fig. 2: (ℓ/λ)_wall = 2.5 marks the layer at both walls"),
     "fig4": dict(caption="e = 1, ν̄ = 0.1, T_H/T_C = 14, L/d = 35",
                  paper="the two Knudsen layers have quite different thicknesses (dense cold wall, "
                        "dilute hot wall); (ℓ/λ)_wall = 2.5 still marks each"),
     "fig5": dict(caption="e = 0.99, ν̄ = 0.05, T_H/T_C = 2, L/d = 35",
-                 paper="inelastic: the q_x error still rises sharply in the layers; the dT/dx "
-                       "change at x/L ≈ 0.2 is subtle"),
+                 paper="inelastic: the q_x error still rises sharply in the layers; at x/L ≈ 0.2 "
+                       "the dT/dx change is subtle while the error's rise is abrupt"),
     "fig6": dict(caption="e = 0.99, ν̄ = 0.1, T_H/T_C = 14, L/d = 35",
                  paper="as Fig. 4 for an inelastic system"),
     "fig7": dict(caption="e = 0.9, ν̄ = 0.05, T_H/T_C = 1, L/d = 35",
@@ -53,6 +63,18 @@ FIGURES = {
                   paper="noticeable mismatch between BVP and MD; the (ℓ/λ)_wall = 2.5 lines almost "
                         "meet in the middle and the 5.0 lines cross: the layers fill the domain"),
 }
+THRESHOLDS = (2, 3, 5)  # percentage points: the threshold detector's sensitivity rows
+THEORIES = (("jenkins", "Jenkins"), ("garzo-dufty", "Garzó–Dufty"))
+ELASTIC = ("fig2", "fig3", "fig4")
+# Fig. 2c's local minimum of dT/dx: the window and polynomial degree of the fit to T (the primary
+# choice first, then the variations reported as its sensitivity)
+SLOPE_WINDOWS = ((0.5, 0.9, 4), (0.45, 0.9, 4), (0.5, 0.88, 3), (0.4, 0.92, 5))
+
+
+def figure_title(name):
+    number = name[3:]
+    label = {"8a": "8a, b", "8c": "8c, d"}.get(number, number)
+    return f"Fig. {label}: {FIGURES[name]['caption']}"
 
 
 def scaled_scene(text, collect, equilibrate):
@@ -67,18 +89,58 @@ def run_lengths(text):
     return equilibrate, collect
 
 
-def run(command, log):
+def mpi_environment():
+    """mpirun's environment: Open MPI refuses to run as root without these (CI runs as root)."""
+    env = dict(os.environ)
+    if hasattr(os, "geteuid") and os.geteuid() == 0:
+        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    return env
+
+
+def mpi_launcher(knudsen, ranks):
+    """The mpirun prefix for `ranks` ranks when this knudsen runs replicas over MPI, else None.
+    Tried on a tiny scene: a knudsen built without MPI refuses to run under mpirun, and one with
+    MPI says 'on N ranks'."""
+    mpirun = shutil.which("mpirun")
+    if ranks < 2 or mpirun is None:
+        return None
+    prefix = [mpirun, "--oversubscribe", "-n", str(ranks)]
+    with tempfile.TemporaryDirectory() as work:
+        scene = os.path.join(work, "probe.toml")
+        with open(scene, "w") as f:
+            f.write("[system]\nL_over_d = [8.0, 6.0, 6.0]\nnu_bar = 0.05\ne = 1.0\nseed = 1\n"
+                    "[walls]\nx_low = { type = \"thermal\", T = 1.0 }\n"
+                    "x_high = { type = \"thermal\", T = 1.0 }\n[run]\nequilibrate = 2\n"
+                    f"collect = {2 * ranks}\n[measure]\nstrips = 4\nquantities = [\"nu\", \"T\"]\n")
+        try:
+            result = subprocess.run(prefix + [knudsen, "md", scene, "--replicas", str(ranks),
+                                              "-o", os.path.join(work, "probe.h5"),
+                                              "--csv", os.path.join(work, "probe.csv")],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                    env=mpi_environment(), timeout=120)
+        except (OSError, subprocess.TimeoutExpired):
+            return None
+    return prefix if result.returncode == 0 and f"on {ranks} ranks" in result.stderr else None
+
+
+def run(command, log, env=None):
     with open(log, "a") as out:
         out.write("$ " + " ".join(command) + "\n")
         out.flush()
-        result = subprocess.run(command, stdout=subprocess.PIPE, stderr=out, text=True)
+        result = subprocess.run(command, stdout=subprocess.PIPE, stderr=out, text=True, env=env)
     if result.returncode != 0:
         raise RuntimeError(f"{' '.join(command)} failed with status {result.returncode}; see {log}")
     return result.stdout
 
 
+def theories_of(layer):
+    """{theory: report} from `knudsen layer --json` (one theory's report is not nested)."""
+    return layer["theories"] if "theories" in layer else {layer["theory"]: layer}
+
+
 def run_figure(name, args, mode_dir, docs_dir):
-    """MD, layer analysis and comparison for one figure. Returns its results record."""
+    """MD over the seeds, layer analysis (change-point and thresholds) and comparison for one
+    figure. Returns its results record."""
     scene_text = open(os.path.join(HERE, name + ".toml")).read()
     paper_equilibrate, paper_collect = run_lengths(scene_text)
     if args.full:
@@ -94,56 +156,56 @@ def run_figure(name, args, mode_dir, docs_dir):
     with open(scene, "w") as f:
         f.write(scaled_scene(scene_text, collect, equilibrate))
     knudsen = args.knudsen
+    profiles = os.path.join(work, "profiles.csv")
     started = time.time()
-    run([knudsen, "md", scene, "-o", os.path.join(work, "run.h5"), "--csv",
-         os.path.join(work, "profiles.csv"), "--summary", os.path.join(work, "md.json"),
-         "--checkpoint", "60"], log)
+    run((args.launcher or []) +
+        [knudsen, "md", scene, "--replicas", str(args.seeds), "-o", os.path.join(work, "run.h5"),
+         "--csv", profiles, "--summary", os.path.join(work, "md.json"), "--checkpoint", "60"],
+        log, env=mpi_environment() if args.launcher else None)
     md_seconds = time.time() - started
-    layer = json.loads(run([knudsen, "layer", "--input", os.path.join(work, "profiles.csv"),
-                            "--theory", "both", "--json"], log))
+    layer = json.loads(run([knudsen, "layer", "--input", profiles, "--theory", "both", "--json"], log))
+    thresholds = {str(tau): json.loads(run([knudsen, "layer", "--input", profiles, "--theory", "both",
+                                            "--json", "--edge-method", "threshold", "--threshold",
+                                            str(tau)], log))
+                  for tau in THRESHOLDS}
     report = os.path.join(work, "report")
-    run([knudsen, "compare", "--input", os.path.join(work, "profiles.csv"), "--fit-jump", "-o", report],
-        log)
+    run([knudsen, "compare", "--input", profiles, "--fit-jump", "--title", figure_title(name),
+         "-o", report], log)
     for figure in ("profiles.png", "bvp.png"):
         shutil.copyfile(os.path.join(report, figure), os.path.join(docs_dir, f"{name}-{figure}"))
     md = json.load(open(os.path.join(work, "md.json")))
     summary = json.load(open(os.path.join(report, "summary.json")))
-    return dict(name=name, equilibrate=equilibrate, collect=collect,
-                paper_equilibrate=paper_equilibrate, paper_collect=paper_collect,
-                md_seconds=md_seconds, seconds=time.time() - started, md=md, layer=layer,
-                compare=summary, bvp_mismatch=bvp_mismatch(report))
+    record = dict(name=name, equilibrate=equilibrate, collect=collect, seeds=args.seeds,
+                  ranks=int(args.launcher[-1]) if args.launcher else 1,
+                  paper_equilibrate=paper_equilibrate, paper_collect=paper_collect,
+                  md_seconds=md_seconds, seconds=time.time() - started, md=md, layer=layer,
+                  thresholds=thresholds, compare=summary)
+    record["stats"] = derived_stats(work)
+    return record
 
 
-def read_csv(path):
-    """A knudsen CSV (# comments, a header line) as a dict of float columns."""
-    with open(path) as f:
-        rows = [line.strip().split(",") for line in f if line.strip() and not line.startswith("#")]
-    header, data = rows[0], rows[1:]
-    return {name: [float(r[k]) if r[k] not in ("", "nan") else float("nan") for r in data]
-            for k, name in enumerate(header)}
-
-
-def bvp_mismatch(report_dir):
-    """How far the BVP is from MD in shape, for each theory: the largest |MD - BVP| of nu and T
-    as a share of the MD profile's range (max - min), and the RMS of (MD - BVP)/standard error
-    (1 when the two agree within the noise). The relative errors of `knudsen compare` hide a
-    mismatch in a nearly flat profile (Fig. 8c: T varies by 4%); these show it."""
-    table = read_csv(os.path.join(report_dir, "profiles.csv"))
-    out = {}
-    for theory in sorted({c.split("_bvp_")[1] for c in table if "_bvp_" in c}):
-        record = {}
-        for q in ("nu", "T"):
-            md, se, bvp = table[q], table[q + "_se"], table[f"{q}_bvp_{theory}"]
-            points = [(m, s, b) for m, s, b in zip(md, se, bvp)
-                      if all(v == v for v in (m, s, b)) and s > 0]
-            values = [m for m, _, _ in points]
-            spread = max(values) - min(values)
-            record[q + "_max_over_range"] = max(abs(m - b) for m, _, b in points) / spread
-            record[q + "_rms_in_se"] = (sum(((m - b) / s) ** 2 for m, s, b in points)
-                                        / len(points)) ** 0.5
-            record[q + "_below_fraction"] = sum(m < b for m, _, b in points) / len(points)
-            record[q + "_min_over_max"] = min(values) / max(values)
-        out[theory] = record
+def derived_stats(work):
+    """What the report derives from a figure's run directory besides knudsen's own JSON: the
+    scatter check of the seeds, q's uniformity, the local minimum of dT/dx, and the heat-flux
+    error profile near the cold wall (from compare's report/profiles.csv)."""
+    profiles = paper_stats.read_csv(os.path.join(work, "profiles.csv"))
+    x = profiles["x"]
+    out = dict(scatter=paper_stats.scatter_check(os.path.join(work, "profiles.csv")),
+               first_x=min(x), last_x=max(x), strip_width=(x[1] - x[0]) if len(x) > 1 else None)
+    if "q" in profiles and "q_se" in profiles:
+        out["q_uniform"] = paper_stats.uniformity(profiles["q"], profiles["q_se"])
+    if "T_se" in profiles:
+        out["slope_minimum"] = [paper_stats.slope_minimum(x, profiles["T"], profiles["T_se"],
+                                                          low, high, degree)
+                                for low, high, degree in SLOPE_WINDOWS]
+    table = os.path.join(work, "report", "profiles.csv")
+    if os.path.exists(table):
+        t = paper_stats.read_csv(table)
+        out["cold_error_profile"] = {
+            key: [dict(x=xi, error=e, se=s)
+                  for xi, e, s in zip(t["x"], t[f"q_error_percent_{key}"], t[f"q_error_se_{key}"])
+                  if 0.1 - 1e-9 <= xi <= 0.3 + 1e-9]
+            for key, _ in THEORIES if f"q_error_percent_{key}" in t}
     return out
 
 
@@ -153,257 +215,565 @@ def fmt(value, digits=3, unit=""):
     return "—" if value is None else f"{value:.{digits}f}{unit}"
 
 
-def edge_cell(wall):
-    if wall.get("error_edge") is None:
-        note = wall.get("error_edge_note", "")
-        return "none" + (f" ({note.split(':')[0]})" if note else "")
-    sd = wall.get("error_edge_uncertainty")
-    if sd is None:  # an open interval: show it
-        low, high = (wall.get("error_edge_interval") or [None, None])[:2]
-        spread = f"95%: {fmt(low)}–{fmt(high)}"
-    else:
-        spread = f"± {sd:.3f}"
-    return f"{wall['error_edge']:.3f} {spread} ({wall['error_edge_lambda']:.1f} λ)"
+def edge_of(wall, key="error_edge"):
+    """An edge of `knudsen layer` (key error_edge or dTdx_edge) in L and in λ_wall, or None when
+    none was detected: dict(edge, sd, low, high, lam (λ_wall), edge_l, sd_l, low_l, high_l, p,
+    method). An open interval end (or an unbounded sd) is None."""
+    if wall.get(key) is None:
+        return None
+    lam = wall["lambda_wall"]
+    low, high = (wall.get(key + "_interval") or [None, None])
+    sd = wall.get(key + "_uncertainty")
+
+    def over(v):
+        return None if v is None else v / lam
+    return dict(edge=wall[key], sd=sd, low=low, high=high, lam=lam, edge_l=wall[key] / lam,
+                sd_l=over(sd), low_l=over(low), high_l=over(high),
+                p=wall.get(key + "_p_value"), method=wall.get(key + "_method", "threshold"))
+
+
+def edge_text(e, lam=True):
+    """'0.218 ± 0.009 [0.204, 0.237] L (2.8 [2.6, 3.1] λ)' for an edge_of record."""
+    if e is None:
+        return "none"
+    text = f"{e['edge']:.3f} ± {fmt(e['sd'])} [{fmt(e['low'])}, {fmt(e['high'], 3) if e['high'] is not None else 'open'}]"
+    if lam:
+        text += (f" ({e['edge_l']:.2f} λ, [{fmt(e['low_l'], 2)}, "
+                 f"{fmt(e['high_l'], 2) if e['high_l'] is not None else 'open'}])")
+    return text
+
+
+def no_edge_reason(wall, key="error_edge", with_p=True):
+    """'none (no layer, p = 0.58)': why `knudsen layer` reports no edge, in short (its note's
+    first clause that is not about masked points or the p-value)."""
+    clauses = [c.strip() for c in (wall.get(key + "_note") or "").split("; ")]
+    clauses = [c.split(":")[0] for c in clauses
+               if c and not c.startswith("p =") and "are left out" not in c]
+    p = wall.get(key + "_p_value")
+    parts = clauses[:1] + ([f"p = {p:.2g}"] if p is not None and with_p else [])
+    return "none" + (f" ({', '.join(parts)})" if parts else "")
 
 
 def figure_section(record, mode):
     name = record["name"]
     info = FIGURES[name]
     md = record["md"]
-    lines = [f"### {name}: {info['caption']}", ""]
+    lines = [f"### {figure_title(name)}", ""]
     lines.append(f"**Paper:** {info['paper']}.")
     lines.append("")
-    lines.append(f"Run ({mode}): {record['collect']:,} collisions per particle collected after "
-                 f"{record['equilibrate']:,} (paper: {record['paper_collect']:,} after "
-                 f"{record['paper_equilibrate']:,}); N = {md['N']:,}; MD {record['md_seconds']:.0f} s "
-                 f"at {md['collisions_per_second'] / 1e6:.2f} M collisions/s; warnings: "
-                 f"{'; '.join(md.get('warnings', [])) or 'none'}.")
+    seeds = record.get("seeds", 1)
+    lines.append(f"Run ({mode}): {seeds} seed{'s' if seeds > 1 else ''}, each equilibrated for "
+                 f"{record['equilibrate']:,} collisions per particle and collecting "
+                 f"{record['collect'] / seeds:,.0f}, {record['collect']:,} together (paper: "
+                 f"{record['paper_collect']:,} after {record['paper_equilibrate']:,}); "
+                 f"N = {md['N']:,}; MD {record['md_seconds']:.0f} s wall time "
+                 f"({record.get('ranks', 1)} rank{'s' if record.get('ranks', 1) > 1 else ''}) at "
+                 f"{md['collisions_per_second'] / 1e6:.2f} M collisions/s; warnings: "
+                 f"{'; '.join(w for w in md.get('warnings', []) if 'the runs scatter' not in w) or 'none'}"
+                 " (the seeds' scatter check: its table above).")
     lines.append("")
     lines.append(f"![{name}: nu, T, dT/dx, q error](paper/{mode}/{name}-profiles.png)")
     lines.append("")
-    theories = record["layer"]["theories"]
-    lines.append("| wall | heat-flux error edge, x/L from wall (in λ_wall): Jenkins | Garzó–Dufty | "
-                 "(ℓ/λ)_wall = 2.5 | 5.0 | dT/dx edge |")
-    lines.append("|---|---|---|---|---|---|")
+    theories = theories_of(record["layer"])
+    lines.append("| wall | heat-flux error edge from the wall, L ± sd [95%] (λ_wall): Jenkins | "
+                 "Garzó–Dufty | error decay length (λ_wall) | (ℓ/λ)_wall = 2.5 | 5.0 | "
+                 "dT/dx edge (Jenkins's profile) |")
+    lines.append("|---|---|---|---|---|---|---|")
     for wall in ("cold", "hot"):
         j = theories["jenkins"]["walls"][wall]
         g = theories["garzo-dufty"]["walls"][wall]
-        dTdx = j.get("dTdx_edge")
-        lines.append(f"| {wall} | {edge_cell(j)} | {edge_cell(g)} | {fmt(j['rule_2_5'])} | "
-                     f"{fmt(j['rule_5_0'])} | "
-                     f"{fmt(dTdx) + ' ± ' + fmt(j['dTdx_edge_uncertainty']) if dTdx is not None else 'none'} |")
+        cells = [edge_text(edge_of(w)) if edge_of(w) else no_edge_reason(w) for w in (j, g)]
+        decay = j.get("error_decay_length")
+        decay_cell = ("—" if decay is None else
+                      f"{decay:.3f} ± {fmt(j.get('error_decay_length_uncertainty'))} "
+                      f"({fmt(j.get('error_decay_length_lambda'), 2)} λ)")
+        d = edge_of(j, "dTdx_edge")
+        lines.append(f"| {wall} | {cells[0]} | {cells[1]} | {decay_cell} | {fmt(j['rule_2_5'])} | "
+                     f"{fmt(j['rule_5_0'])} | {edge_text(d) if d else no_edge_reason(j, 'dTdx_edge')} |")
     lines.append("")
-    interior = [f"{label} {fmt(theories[key].get('interior_error_percent'), 1, '%')}"
-                for key, label in (("jenkins", "Jenkins"), ("garzo-dufty", "Garzó–Dufty"))]
+    interior = [f"{label} {fmt(theories[key].get('interior_error_percent'), 2, '%')} ± "
+                f"{fmt(theories[key].get('interior_error_uncertainty'), 2)}"
+                for key, label in THEORIES]
     share = theories["jenkins"].get("layer_share")
     method = {"error_edge": "heat-flux error edges", "rule_2_5": "2.5 λ_wall rule"}.get(
         theories["jenkins"].get("layer_share_method"), "—")
-    lines.append(f"Interior heat-flux error: {', '.join(interior)}. The two layers cover "
-                 f"{fmt(share and 100 * share, 0, '%')} of the domain (from the {method}).")
-    failures = {t: r.get("error_edge_failure") for t, r in theories.items() if r.get("error_edge_failure")}
-    for t, why in failures.items():
-        lines.append(f"No error edge from {t}: {why}.")
+    model = theories["jenkins"].get("error_model") or {}
+    fit = ("" if not model.get("dof") else
+           f" (the error model's fit: χ² = {model['chi2']:.1f} for {model['dof']} degrees of freedom, "
+           f"p = {model['p_value']:.2g})")
+    lines.append(f"Interior heat-flux error (the plateau at x = L/2, ± one sd): {', '.join(interior)}"
+                 f"{fit}. The two layers cover {fmt(share and 100 * share, 0, '%')} of the domain "
+                 f"(from the {method}).")
+    for t, r in theories.items():
+        if r.get("error_edge_failure"):
+            lines.append(f"No error edge from {t}: {r['error_edge_failure']}.")
     lines.append("")
     if name.startswith("fig8"):
         lines.append(f"![{name}: MD vs BVP](paper/{mode}/{name}-bvp.png)")
         lines.append("")
-        lines.append("| theory | ν: max / RMS relative error | T: max / RMS relative error | "
-                     "ν: max \\|ΔMD−BVP\\| / range of ν, RMS of Δ/σ | T: the same |")
-        lines.append("|---|---|---|---|---|")
-        for t, r in record["compare"]["results"].items():
-            b = r["bvp"]
-            m = record.get("bvp_mismatch", {}).get(t)
-            shape = (["—", "—"] if m is None else
-                     [f"{100 * m[q + '_max_over_range']:.0f}%, {m[q + '_rms_in_se']:.1f}σ"
-                      for q in ("nu", "T")])
-            lines.append(f"| {t} | {b['nu_max_error_percent']:.2f}% / {b['nu_rms_error_percent']:.2f}% | "
-                         f"{b['T_max_error_percent']:.2f}% / {b['T_rms_error_percent']:.2f}% | "
-                         f"{shape[0]} | {shape[1]} |")
-        lines.append("")
     return lines
 
 
-def edge_in_lambda(wall, method="error_edge"):
-    """(edge, sigma) of `method` (error_edge or dTdx_edge) in units of lambda_wall, or None."""
-    if wall.get(method) is None:
-        return None
-    sd = wall.get(method + "_uncertainty")  # None: the interval is open (unbounded)
-    return wall[method] / wall["lambda_wall"], (float("inf") if sd is None else sd / wall["lambda_wall"])
+# ---------------------------------------------------------------- verdicts
+
+def method_section(result):
+    """How the runs are made and every rule that turns numbers into a verdict, before the numbers."""
+    figures = result["figures"]
+    seeds = sorted({r.get("seeds", 1) for r in figures})
+    ranks = sorted({r.get("ranks", 1) for r in figures})
+    mode = result["mode"]
+    seeds_text = " or ".join(str(s) for s in seeds) or "—"
+    lines = [f"## Method and verdict rules (the {mode} runs; the rules were written before the numbers)",
+             "",
+             f"**Seeds.** Each figure is run as `knudsen md figN.toml --replicas K` with K = "
+             f"{seeds_text} independent seeds (seed 1 to K)"
+             + (", under `mpirun -n 2`, the seeds spread over the machine's two cores"
+                if max(ranks, default=1) > 1 else ", one seed after the other in one process")
+             + ". Every seed equilibrates fully and then collects 1/K of the data length, so that "
+             "the K seeds together collect "
+             + ("the paper's data length (e.g. Fig. 2: 4 × 25,000 = 100,000 collisions per particle)"
+                if mode == "full" else "the default mode's share of the paper's data length")
+             + ". The seeds are combined as `knudsen combine` does: the mean profile, and the standard "
+             "error of the mean from each seed's block-averaging errors, checked against the seeds' "
+             "scatter: R = √(χ²/dof) per quantity, χ² over strips and seeds of the deviations from "
+             "the weighted mean, dof = strips × (K − 1); where R differs from 1 by more than 2σ the "
+             "standard errors are multiplied by R (too small or too large). The uncertainties below "
+             "are those combined errors: checked, and where needed set, by independent seeds.",
+             ""]
+    if mode != "full":
+        lines += ["**This is the default mode:** it runs fewer seeds (2; `--full` runs 4) and a "
+                  "quarter of the paper's data, so its scatter check has fewer degrees of freedom and "
+                  "its numbers are provisional; `examples/paper/reproduce.py --full` gives the "
+                  "citable ones.", ""]
+    lines += [
+        "**Edges.** The heat-flux error edge and the dT/dx edge are `knudsen layer`'s change-point "
+        "detector (docs/knudsen-layer.md): the error is an interior plateau (a line; dT/dx: a "
+        "quadratic) plus a departure A((s − ℓ)/(s − s₀))² inside the edge s at each wall, fitted "
+        "with the profile's full covariance; a layer is reported where the likelihood-ratio test "
+        "against the plateau alone gives p < 0.01; the 95% interval is the profile likelihood's "
+        "(95% coverage of planted edges on synthetic profiles). λ_wall = d/(6 ν̄_wall), ν̄_wall "
+        "the mean ν between the wall and (ℓ/λ)_wall = 2.5 (the paper's definition); an edge in λ "
+        "is its distance divided by that λ_wall. The interior error is the error model's plateau "
+        "at x = L/2 with its standard deviation.",
+        "",
+        "**Verdict rules.** Each paper statement is turned into a rule that the numbers can fail; "
+        "*agrees* / *differs* / *inconclusive* as below (2σ: two standard deviations).",
+        "",
+        "1. *The heat-flux error rises at (ℓ/λ)_wall ≈ 2.5* (Figs. 2–8a, each wall; Fig. 2 also for "
+        "the dT/dx edge): agrees when a layer is detected and 2.5 lies inside the edge's 95% "
+        "interval in λ_wall; differs when the interval excludes 2.5; inconclusive when the "
+        "interval is wider than 2.5 λ_wall (wider than the value claimed) or open; *not detected* "
+        "when the test gives p ≥ 0.01.",
+        "2. *Interior error \"a few percent\"* (Figs. 2–4, per theory): |plateau| ≤ 5%, i.e. the "
+        "plateau ± 2σ inside [−5, 5]% — the paper sets \"a few percent\" against \"~10% and "
+        "beyond\" in the layers, and 5% is halfway to that. Agrees when plateau ± 2σ lies inside "
+        "[−5, 5]%, differs when it lies entirely outside, inconclusive when it straddles ±5%.",
+        "3. *Interior error \"about 30%\"* (Fig. 7, per theory): |plateau| ± 2σ inside [20, 40]% "
+        "(\"about\" read as ±one third); outcomes as in rule 2.",
+        "4. *Interior error \"poorer than expected for inelastic systems\"* (Figs. 5, 6 against "
+        "their elastic counterparts Figs. 2, 4, per theory): agrees when |plateau| exceeds the "
+        "elastic one's by more than 2σ of the difference, differs when it is smaller by more than "
+        "2σ, inconclusive otherwise. The plateaus ± sd are given per theory.",
+        "5. *The two layers differ in thickness* (Figs. 4, 6): from the measured heat-flux error "
+        "edges, not the ν profile. (a) In L: agrees when the hot wall's edge exceeds the cold "
+        "wall's by more than 2σ of the difference (the two edges' sd, taken as independent); when "
+        "no cold-wall layer is resolved, when the hot edge's 95% interval lies beyond the first "
+        "reported point (the cold layer is thinner than that). Differs otherwise. (b) The paper's "
+        "reason — thickness ∝ mean free path — predicts equal edges in λ_wall: consistent when "
+        "the two edges in λ_wall differ by at most 2σ, differs otherwise.",
+        "6. *dT/dx has a local minimum at x/L = 0.75* (Fig. 2c): a weighted least-squares quartic "
+        "fitted to T on 0.5 ≤ x/L ≤ 0.9 (T's strip values have independent errors; a derivative "
+        "of the data would correlate neighbours), the minimum of its derivative on that window, "
+        "and 4,000 parametric draws of the coefficients (their covariance scaled by χ²/dof when "
+        "that exceeds 1). *Present* when at least 95% of the draws have their minimum strictly "
+        "inside the window (not on its end); then agrees when 0.75 lies in the draws' 95% "
+        "interval, differs otherwise; *not resolved* when fewer than 95% do. Other windows and "
+        "degrees are shown as its sensitivity.",
+        "7. *q is uniform at e = 1* (Figs. 2–4): energy conservation demands it exactly, so this "
+        "tests the measured q and its standard errors: χ² of the strips' deviations from their "
+        "weighted mean, n − 1 degrees of freedom; uniform when p ≥ 0.01 (strips taken as "
+        "independent). The largest deviation is given in standard errors.",
+        "8. *Fig. 5d: the error rises abruptly near x/L ≈ 0.2* (the cold wall): present when the "
+        "detector finds a cold-wall layer (p < 0.01) whose 95% interval contains 0.2; elsewhere "
+        "when it finds one whose interval excludes 0.2; absent when p ≥ 0.01. The evidence beside "
+        "it: the error profile on 0.1 ≤ x/L ≤ 0.3 with its standard errors.",
+        "9. *Fig. 8: the no-slip BVP agrees excellently with MD at ν̄ = 0.15 (8a) and visibly "
+        "does not at ν̄ = 0.025 (8c).* The measure, per quantity (ν and T) over all reported "
+        "points: the largest |MD − BVP| as a share of the MD profile's range (max − min), the "
+        "size of the mismatch on the figure's own axes, which is how the paper judged; beside it "
+        "the RMS of (MD − BVP)/σ, whether the mismatch exceeds the noise. Fig. 8a agrees when the "
+        "share is ≤ 5% for both ν and T; Fig. 8c agrees when the share is > 5% for ν or T with "
+        "an RMS above 3σ for that quantity. The plain relative errors (largest and RMS of "
+        "100 (BVP − MD)/MD) are reported beside and are not used for the verdict: they divide by "
+        "the level, so any nearly flat profile has a small one whatever its shape (Fig. 8c's T "
+        "varies by a few percent). This measure was adopted in an earlier version of this report "
+        "after the plain relative errors had ranked the two cases the other way; it is kept, "
+        "stated here before the numbers, and both are shown so a reader can judge.",
+        "",
+        "**Sensitivity of each edge to the detector** (no verdict): the change-point edge with its "
+        "95% interval beside the threshold detector's (`knudsen layer --edge-method threshold "
+        "--threshold τ`, τ = 2, 3, 5 percentage points of departure from the plateau, the "
+        "paper's by-eye style).",
+        ""]
+    return lines
+
+
+def scatter_section(result):
+    """R of the seeds' scatter check per figure and quantity."""
+    rows, names = [], ("nu", "T", "q", "q_kin", "q_coll", "gamma")
+    for r in result["figures"]:
+        s = (r.get("stats") or {}).get("scatter") or {}
+        q = s.get("quantities") or {}
+        if not q:
+            continue
+        cells = []
+        for n in names:
+            v = q.get(n)
+            cells.append("—" if v is None else
+                         f"{v['R']:.2f} ± {v['R_se']:.2f}{' (scaled)' if v['scaled'] else ''}")
+        dof = next(iter(q.values()))["dof"]
+        rows.append(f"| {r['name']} | {s.get('runs') or r.get('seeds', '—')} | {dof} | " + " | ".join(cells) + " |")
+    if not rows:
+        return []
+    return ["## The seeds' scatter check", "",
+            "R = √(χ²/dof): the seeds' scatter over the standard errors they report (1 when the "
+            "errors are right; ± its own sampling sd). *(scaled)*: |R − 1| beyond 2σ, so the "
+            "combined standard errors were multiplied by R. From the combined profile's header.", "",
+            "| figure | seeds | dof | " + " | ".join(names) + " |",
+            "|---|---|---|" + "---|" * len(names)] + rows + [""]
+
+
+def interior_of(report):
+    """(plateau, sd) of the interior heat-flux error of one theory's `knudsen layer` report."""
+    return report.get("interior_error_percent"), report.get("interior_error_uncertainty")
+
+
+def _edge_verdict(e):
+    """Rule 1 for an edge_of record: (verdict, cell text)."""
+    if e is None:
+        return "not detected", None
+    if e["low_l"] is None or e["high_l"] is None or e["high_l"] - e["low_l"] > 2.5:
+        return "inconclusive", e
+    return ("agrees" if e["low_l"] <= 2.5 <= e["high_l"] else "differs"), e
+
+
+def _lambda_cell(e):
+    return (f"{e['edge_l']:.2f} λ [{fmt(e['low_l'], 2)}, "
+            f"{fmt(e['high_l'], 2) if e['high_l'] is not None else 'open'}]")
 
 
 def findings_section(result):
-    """The paper's statements against our measurements, with a verdict from the uncertainties,
-    and the likely reasons where they differ. Verdicts: within 2 sigma is agreement."""
+    """The paper's statements against our measurements, by the rules of method_section."""
     mode = result["mode"]
     figures = {r["name"]: r for r in result["figures"]}
-    rows, below, above, unresolved, noisy_wall = [], [], [], [], []
+    rows, tally = [], {}
+
+    def note(verdict, what):
+        tally.setdefault(verdict, []).append(what)
+        return f"**{verdict}**"
+
     for name in ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8a"):
         if name not in figures:
             continue
-        walls = figures[name]["layer"]["theories"]["jenkins"]["walls"]
+        walls = theories_of(figures[name]["layer"])["jenkins"]["walls"]
         cells = []
         for wall in ("cold", "hot"):
-            found = edge_in_lambda(walls[wall])
-            if found is None:
-                note = walls[wall].get("error_edge_note", "") or "no edge"
-                cells.append(f"{wall}: none ({note.split(':')[0].split('(')[0].strip()})")
-                (noisy_wall if "noise" in note else unresolved).append(f"{name} {wall}")
-                continue
-            edge, sigma = found
-            verdict = "agrees" if abs(edge - 2.5) <= 2 * sigma else "differs"
-            if verdict == "differs":
-                (below if edge < 2.5 else above).append(f"{name} {wall} ({edge:.1f} ± {sigma:.1f} λ)")
-            cells.append(f"{wall}: {edge:.1f} ± {sigma:.1f} λ ({verdict})")
-        rows.append(f"| {name} | the heat-flux error rises at (ℓ/λ)_wall ≈ 2.5 | "
-                    f"{'; '.join(cells)} |")
-    dTdx_near = []
-    for name in ("fig2", "fig5"):
-        if name not in figures:
-            continue
-        walls = figures[name]["layer"]["theories"]["jenkins"]["walls"]
+            verdict, e = _edge_verdict(edge_of(walls[wall]))
+            cells.append(f"{wall}: " + (_lambda_cell(e) if e else no_edge_reason(walls[wall]))
+                         + f" {note(verdict, f'{name} {wall}')}")
+        rows.append(f"| {name} | 1 | the heat-flux error rises at (ℓ/λ)_wall ≈ 2.5 | {'; '.join(cells)} |")
+    if "fig2" in figures:
+        walls = theories_of(figures["fig2"]["layer"])["jenkins"]["walls"]
         cells = []
         for wall in ("cold", "hot"):
-            w = walls[wall]
-            found = edge_in_lambda(w, "dTdx_edge")
-            if found is None:
-                cells.append(f"{wall}: none")
-                continue
-            edge, sigma = found
-            if name != "fig2":  # the paper gives no position for Fig. 5, only "subtle"
-                cells.append(f"{wall}: {edge:.1f} ± {sigma:.1f} λ = {w['dTdx_edge']:.2f} L")
-                continue
-            verdict = "agrees" if abs(edge - 2.5) <= 2 * sigma else "differs"
-            if verdict == "differs":
-                dTdx_near.append(f"{name} {wall} ({edge:.1f} ± {sigma:.1f} λ)")
-            cells.append(f"{wall}: {edge:.1f} ± {sigma:.1f} λ ({verdict})")
-        paper = ("the abrupt change of dT/dx coincides with (ℓ/λ)_wall = 2.5" if name == "fig2" else
-                 "the change of dT/dx (at x/L ≈ 0.2) is subtle in an inelastic system")
-        rows.append(f"| {name} | {paper} | dT/dx edge {'; '.join(cells)} |")
-    interior = []
-    # the paper gives magnitudes: |error| in [low, high] percent, within 2 sigma
-    for name, paper, low, high in (("fig2", "a few percent", 0, 5), ("fig3", "a few percent", 0, 5),
-                                   ("fig4", "a few percent", 0, 5), ("fig7", "about 30%", 20, 40)):
+            verdict, e = _edge_verdict(edge_of(walls[wall], "dTdx_edge"))
+            cells.append(f"{wall}: " + (_lambda_cell(e) if e else no_edge_reason(walls[wall], "dTdx_edge"))
+                         + f" {note(verdict, f'fig2 {wall} dT/dx')}")
+        rows.append(f"| fig2 | 1 | the abrupt change of dT/dx coincides with (ℓ/λ)_wall = 2.5 | "
+                    f"dT/dx edge {'; '.join(cells)} |")
+    for name, paper, low, high, rule in (("fig2", "a few percent", -5, 5, 2), ("fig3", "a few percent", -5, 5, 2),
+                                         ("fig4", "a few percent", -5, 5, 2), ("fig7", "about 30%", 20, 40, 3)):
         if name not in figures:
             continue
-        t = figures[name]["layer"]["theories"]
-        parts, ok = [], True
-        for key, label in (("jenkins", "Jenkins"), ("garzo-dufty", "Garzó–Dufty")):
-            value, sigma = t[key].get("interior_error_percent"), t[key].get("interior_error_uncertainty")
-            if value is None:
+        t = theories_of(figures[name]["layer"])
+        parts = []
+        for key, label in THEORIES:
+            value, sigma = interior_of(t[key])
+            verdict = paper_stats.inside_interval(None if value is None else (abs(value) if rule == 3 else value),
+                                                  sigma, low, high)
+            parts.append(f"{label} {fmt(value, 2, '%')} ± {fmt(sigma, 2)} {note(verdict, f'{name} {label}')}")
+        rows.append(f"| {name} | {rule} | interior q_x error {paper} | {'; '.join(parts)} |")
+    for name, elastic in (("fig5", "fig2"), ("fig6", "fig4")):
+        if name not in figures:
+            continue
+        t = theories_of(figures[name]["layer"])
+        parts = []
+        for key, label in THEORIES:
+            v, s = interior_of(t[key])
+            if v is None or s is None:
                 parts.append(f"{label} —")
-                ok = False
                 continue
-            sigma = sigma or 0.0
-            ok = ok and low - 2 * sigma <= abs(value) <= high + 2 * sigma
-            parts.append(f"{label} {value:+.1f} ± {sigma:.1f}%")
-        interior.append(name)
-        rows.append(f"| {name} | interior q_x error {paper} | {', '.join(parts)} "
-                    f"({'agrees' if ok else 'differs'}) |")
+            text = f"{label} {v:+.2f} ± {s:.2f}%"
+            if elastic in figures:
+                te = theories_of(figures[elastic]["layer"])[key]
+                ve, se = interior_of(te)
+                if ve is not None and se is not None:
+                    d, sd, z = paper_stats.difference(abs(v), s, abs(ve), se)
+                    verdict = "agrees" if z > 2 else "differs" if z < -2 else "inconclusive"
+                    text += (f" against {elastic}'s {ve:+.2f} ± {se:.2f}%: |·| larger by {d:.2f} ± "
+                             f"{sd:.2f} ({z:+.1f}σ) {note(verdict, f'{name} {label}')}")
+            parts.append(text)
+        rows.append(f"| {name} | 4 | interior q_x error poorer than in the elastic case | {'; '.join(parts)} |")
     for name in ("fig4", "fig6"):
         if name not in figures:
             continue
-        walls = figures[name]["layer"]["theories"]["jenkins"]["walls"]
-        c, h = walls["cold"], walls["hot"]
-        rows.append(f"| {name} | the two layers differ in thickness (dense cold wall, dilute hot "
-                    f"wall) | 2.5 λ rule: cold {c['rule_2_5']:.3f} L, hot {h['rule_2_5']:.3f} L; "
-                    f"error edge: cold {fmt(c.get('error_edge'))}, hot {fmt(h.get('error_edge'))} "
-                    f"({'agrees' if h['rule_2_5'] > 2 * c['rule_2_5'] else 'differs'}) |")
-    mismatch = {}
-    for name, paper in (("fig8a", "BVP agrees excellently with MD; layers ~20% of the domain"),
-                        ("fig8c", "noticeable BVP–MD mismatch; the layers fill the domain")):
+        rows.append(_layers_differ_row(name, figures[name], note))
+    if "fig2" in figures:
+        rows.append(_slope_minimum_row(figures["fig2"], note))
+    for name in ELASTIC:
+        if name in figures:
+            rows.append(_uniform_row(name, figures[name], note))
+    if "fig5" in figures:
+        rows.append(_fig5d_row(figures["fig5"], note))
+    for name in ("fig8a", "fig8c"):
+        if name in figures:
+            rows.append(_fig8_row(name, figures[name], note))
+    rows = [r for r in rows if r]
+    lines = [f"## Against the paper (from the {mode} runs)", "",
+             "Each statement of the paper's Section 4 beside what we measure, with the verdict of the "
+             "rule (numbered as above). Edges are Jenkins's (Garzó–Dufty's differ in the error's "
+             "level, hardly in its shape; both are in each figure's table below).", "",
+             "| figure | rule | the paper | we measure |", "|---|---|---|---|"] + rows + [""]
+    lines.append("**Tally:** " + "; ".join(f"{v}: {len(w)} ({', '.join(w)})" for v, w in sorted(tally.items()))
+                 + ".")
+    lines.append("")
+    lines += _evidence_sections(figures)
+    lines += sensitivity_section(result)
+    lines += _differences(figures, tally, mode)
+    return lines
+
+
+def _layers_differ_row(name, record, note):
+    walls = theories_of(record["layer"])["jenkins"]["walls"]
+    c, h = edge_of(walls["cold"]), edge_of(walls["hot"])
+    first = (record.get("stats") or {}).get("first_x")
+    if h is None:
+        return (f"| {name} | 5 | the two layers differ in thickness (dense cold wall, dilute hot wall) | "
+                f"no hot-wall edge ({no_edge_reason(walls['hot'])}) {note('inconclusive', f'{name} layers')} |")
+    if c is None:
+        bound = f"thinner than the first reported point ({fmt(first)} L)" if first else "not resolved"
+        a = ("agrees" if first is not None and h["low"] is not None and h["low"] > first else "inconclusive")
+        return (f"| {name} | 5 | the two layers differ in thickness (dense cold wall, dilute hot wall) | "
+                f"(a) cold: none ({no_edge_reason(walls['cold'])}), i.e. {bound}; hot "
+                f"{edge_text(h, lam=False)} L {note(a, f'{name} layers (a)')}; (b) in λ_wall: hot "
+                f"{_lambda_cell(h)}, the cold one not measured {note('inconclusive', f'{name} layers (b)')} |")
+    d, sd, z = paper_stats.difference(h["edge"], h["sd"] or float("inf"), c["edge"], c["sd"] or float("inf"))
+    dl, sdl, zl = paper_stats.difference(h["edge_l"], h["sd_l"] or float("inf"), c["edge_l"], c["sd_l"] or float("inf"))
+    a = "agrees" if z > 2 else "differs"
+    b = "agrees" if abs(zl) <= 2 else "differs"
+    return (f"| {name} | 5 | the two layers differ in thickness (dense cold wall, dilute hot wall) | "
+            f"(a) in L: cold {c['edge']:.3f} ± {fmt(c['sd'])}, hot {h['edge']:.3f} ± {fmt(h['sd'])}: "
+            f"hot − cold = {d:+.3f} ± {sd:.3f} ({z:+.1f}σ) {note(a, f'{name} layers (a)')}; (b) in λ_wall: "
+            f"cold {c['edge_l']:.2f} ± {fmt(c['sd_l'], 2)}, hot {h['edge_l']:.2f} ± {fmt(h['sd_l'], 2)}: "
+            f"{dl:+.2f} ± {sdl:.2f} ({zl:+.1f}σ) {note(b, f'{name} layers (b): same in λ')} |")
+
+
+def _slope_minimum_row(record, note):
+    fits = (record.get("stats") or {}).get("slope_minimum") or []
+    paper = "dT/dx has a local minimum at x/L = 0.75 (Fig. 2c)"
+    if not fits or "failure" in fits[0]:
+        return f"| fig2 | 6 | {paper} | {(fits[0].get('failure') if fits else 'no T_se')} {note('no value', 'fig2 dT/dx minimum')} |"
+    f = fits[0]
+    if f["share_inside"] < 0.95:
+        verdict = "not resolved"
+    else:
+        lo, hi = f["interval_95"]
+        verdict = "agrees" if lo <= 0.75 <= hi else "differs"
+    where = ("" if "median" not in f else
+             f"x/L = {f['median']:.3f} ± {f['sd']:.3f} (95%: [{f['interval_95'][0]:.3f}, "
+             f"{f['interval_95'][1]:.3f}]), ")
+    return (f"| fig2 | 6 | {paper} | {where}a minimum inside [{f['low']}, {f['high']}] in "
+            f"{100 * f['share_inside']:.0f}% of the draws (fit χ² = {f['chi2']:.1f} for {f['dof']}) "
+            f"{note(verdict, 'fig2 dT/dx minimum')} |")
+
+
+def _uniform_row(name, record, note):
+    u = (record.get("stats") or {}).get("q_uniform")
+    if not u:
+        return None
+    verdict = "agrees" if u["p_value"] >= 0.01 else "differs"
+    return (f"| {name} | 7 | q_x is uniform (e = 1) | weighted mean {u['mean']:.2f} ± {u['mean_se']:.2f}; "
+            f"χ² = {u['chi2']:.1f} for {u['dof']} (χ²/dof = {u['chi2'] / u['dof']:.2f}, p = "
+            f"{u['p_value']:.2g}); largest deviation {u['max_deviation_in_se']:+.1f} standard errors "
+            f"{note(verdict, f'{name} q uniform')} |")
+
+
+def _fig5d_row(record, note):
+    walls = theories_of(record["layer"])["jenkins"]["walls"]
+    cold = walls["cold"]
+    e = edge_of(cold)
+    p = cold.get("error_edge_p_value")
+    if e is None:
+        verdict = "absent" if p is not None and p >= 0.01 else "no value"
+        text = f"no cold-wall layer detected ({no_edge_reason(cold)})"
+    else:
+        verdict = ("present" if e["low"] is not None and e["high"] is not None and e["low"] <= 0.2 <= e["high"]
+                   else "elsewhere")
+        text = f"cold-wall edge {edge_text(e)}, p = {p:.2g}"
+    return (f"| fig5 | 8 | the error rises abruptly near x/L ≈ 0.2 (Fig. 5d) | {text} "
+            f"{note(verdict, 'fig5d rise at 0.2')} (profile below) |")
+
+
+def _fig8_row(name, record, note):
+    b = record["compare"]["results"]["jenkins"]["bvp"]
+    m = b.get("mismatch")
+    if not m:
+        return None
+    share = {q: m[q]["all"]["max_over_range"] for q in ("nu", "T")}
+    rms = {q: m[q]["all"]["rms_in_se"] for q in ("nu", "T")}
+    if name == "fig8a":
+        verdict = "agrees" if max(share.values()) <= 0.05 else "differs"
+        paper = "the no-slip BVP agrees excellently with MD (layers ~20% of the domain)"
+    else:
+        verdict = "agrees" if any(share[q] > 0.05 and (rms[q] or 0) > 3 for q in share) else "differs"
+        paper = "noticeable mismatch between the no-slip BVP and MD (the layers fill the domain)"
+    cells = [f"{label}: {100 * share[q]:.1f}% of its range, RMS {fmt(rms[q], 1)}σ; relative error max "
+             f"{m[q]['all']['max_error_percent']:.2f}%, RMS {m[q]['all']['rms_error_percent']:.2f}%"
+             for q, label in (("nu", "ν"), ("T", "T"))]
+    return f"| {name} | 9 | {paper} | Jenkins BVP: {'; '.join(cells)} {note(verdict, name)} |"
+
+
+def _evidence_sections(figures):
+    """The detail behind rules 2-4, 6 and 8: interior errors per theory, the dT/dx minimum's
+    sensitivity, and Fig. 5's cold-wall error profile."""
+    lines = []
+    rows = []
+    for name in ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8a", "fig8c"):
         if name not in figures:
             continue
-        r = figures[name]
-        walls = r["layer"]["theories"]["jenkins"]["walls"]
-        rule_share = min(1.0, (walls["cold"]["rule_2_5"] or 1) + (walls["hot"]["rule_2_5"] or 1))
-        m = r.get("bvp_mismatch", {}).get("jenkins")
-        b = r["compare"]["results"]["jenkins"]["bvp"]
-        mismatch[name] = m
-        shape = ("" if m is None else
-                 f"; largest T mismatch {100 * m['T_max_over_range']:.0f}% of T's range, "
-                 f"RMS {m['T_rms_in_se']:.1f} standard errors")
-        rows.append(f"| {name} | {paper} | layers {100 * rule_share:.0f}% by the 2.5 λ rule; "
-                    f"Jenkins BVP: T max error {b['T_max_error_percent']:.1f}%{shape} |")
-    lines = [f"## Against the paper (from the {mode} runs)", "",
-             "Each statement of the paper's Section 4 beside what we measure; an edge or an error "
-             "*agrees* when it lies within two standard deviations of the paper's value. Edges are "
-             "Jenkins's (Garzó–Dufty's are the same to the digits shown: both use the measured "
-             "profiles, and the edge depends on the error's shape, not its level).", "",
-             "| figure | the paper | we measure |", "|---|---|---|"] + rows + [""]
-    lines += ["### Where we differ, and the likely reasons", ""]
-    if below:
-        lines.append(
-            f"- **Error edges nearer the wall than 2.5 λ_wall** ({', '.join(below)}). Our edge is "
-            "where the error comes back within τ = 5 percentage points of the interior plateau "
-            "(docs/knudsen-layer.md), i.e. where the layer's excess has nearly died out; the "
-            "paper judged by eye that its 2.5 λ_wall lines coincide with the rise, drawn on an "
-            "axis spanning tens of percent, i.e. with where the rise becomes visible. The two agree within "
-            "about one mean free path. A lower threshold moves the edge outwards but needs "
-            "longer runs to stay above the noise (try `knudsen layer --input "
-            f"out/paper/{mode}/fig2/profiles.csv --theory jenkins --e 1 --L-over-d 35 "
-            "--threshold 3`; at 2 the edges become marginal).")
-    if above:
-        lines.append(
-            f"- **Error edges farther from the wall than 2.5 λ_wall** ({', '.join(above)}). At "
-            "ν̄ = 0.15, 2.5 λ_wall = 2.5 d/(6ν) is about 3 d, under three strips of 1.17 d, and "
-            "the first reported point is already 1.5 strips from the wall: the edge is placed "
-            "from two or three points, one of them a one-sided difference, so its position in λ "
-            "is coarse. Likely also: structure on the scale of d next to a hard wall (spheres "
-            "stacking against it) enters the error there, and that is not the kinetic layer the "
-            "2.5 λ rule describes.")
-    if dTdx_near:
-        lines.append(
-            f"- **The dT/dx edge sits nearer the wall than 2.5 λ_wall** ({', '.join(dTdx_near)}). "
-            "Our dT/dx detector marks where the slope departs from the interior line by 20% of "
-            "the interior's largest |dT/dx| (`--dTdx-threshold 0.2`), chosen so that it stays "
-            "above the noise of a second-order difference; the slope starts to bend earlier, by "
-            "less than that. Read by eye, as the paper did, panel (c) of our figures bends "
-            "farther out. The heat-flux error edge is the criterion the paper itself "
-            "recommends, and the one to trust (docs/knudsen-layer.md).")
-    if noisy_wall:
-        lines.append(
-            f"- **No edge where the noise at the wall exceeds the threshold** "
-            f"({', '.join(noisy_wall)}). The derivative at the point nearest the wall is "
-            "one-sided, with about 3.6 times the noise of the centred ones, and the percent error "
-            "divides by q, which at the cold wall of an inelastic system is small (the heat flux "
-            "has mostly been dissipated on its way from the hot wall); where that noise exceeds "
-            "the threshold and the departure is not significant the detector refuses rather than "
-            "guessing. The paper's runs "
-            "were "
-            + ("the same length" if mode == "full" else "four times longer")
-            + ", and its figures show this wall's error without an uncertainty.")
-    if unresolved:
-        lines.append(
-            f"- **Layer thinner than the first reported point** ({', '.join(unresolved)}): the "
-            "strips adjacent to the walls are left out, as in the paper, so the first reported "
-            "point is 1.5 strips (0.05 L) from the wall; a layer thinner than that (the dense "
-            "cold wall of a steep temperature ratio, 2.5 λ_wall ≈ 0.06 L) cannot be resolved "
-            "by any detector on these strips. This is the paper's 'different thickness at the "
-            "two walls', seen as a bound.")
-    if "fig8a" in mismatch and "fig8c" in mismatch and mismatch["fig8a"] and mismatch["fig8c"]:
-        a, c = mismatch["fig8a"], mismatch["fig8c"]
-        lines.append(
-            "- **Fig. 8: the relative errors alone would invert the paper's conclusion.** The "
-            "largest relative T error is larger in the dense case, because T varies far more "
-            f"there (the dissipation at ν̄ = 0.15 cools the centre to "
-            f"{100 * a.get('T_min_over_max', float('nan')):.0f}% of the temperature next to the "
-            f"walls, against {100 * c.get('T_min_over_max', float('nan')):.0f}% at ν̄ = 0.025) "
-            "and the error is divided by a small T. Measured against each profile's own "
-            "variation the paper's finding holds: the T mismatch is "
-            f"{100 * a['T_max_over_range']:.0f}% of T's range in Fig. 8a and "
-            f"{100 * c['T_max_over_range']:.0f}% in Fig. 8c. Both are statistically significant "
-            f"({a['T_rms_in_se']:.1f} and {c['T_rms_in_se']:.1f} standard errors RMS: the MD "
-            "noise is small), so 'excellent agreement' is about size, not a test. "
-            + (f"In the dilute system the MD temperature lies below the no-slip BVP at "
-               f"{100 * c.get('T_below_fraction', 0):.0f}% of the points: "
-               if c.get("T_below_fraction", 0) > 0.5 else "In the dilute system: ")
-            + "the wall temperatures the BVP is given are the MD values next to the walls, inside "
-            "the Knudsen layers, where the temperature jumps; a slip condition (the paper's "
-            "conclusion) would give the BVP the extrapolated, apparent values instead.")
-    if not (below or above or noisy_wall or unresolved):
-        lines.append("- None beyond the statistical uncertainty.")
-    lines.append("")
+        t = theories_of(figures[name]["layer"])
+        cells = []
+        for key, _ in THEORIES:
+            v, s = interior_of(t[key])
+            model = t[key].get("error_model") or {}
+            cells.append(f"{fmt(v, 2)} ± {fmt(s, 2)}%" +
+                         (f" (χ²/dof {model['chi2']:.0f}/{model['dof']})" if model.get("dof") else ""))
+        rows.append(f"| {name} | " + " | ".join(cells) + " |")
+    if rows:
+        lines += ["### Interior heat-flux errors, per theory", "",
+                  "The error model's plateau at x = L/2 ± one sd (rules 2–4), with the model fit's χ² "
+                  "(a χ²/dof well above 1 says the plateau-plus-departure model misfits, and the sd "
+                  "understates).", "",
+                  "| figure | Jenkins | Garzó–Dufty |", "|---|---|---|"] + rows + [""]
+    fits = (figures.get("fig2", {}).get("stats") or {}).get("slope_minimum") or []
+    if fits:
+        lines += ["### Fig. 2c: the local minimum of dT/dx (rule 6), and its sensitivity to the fit", "",
+                  "| window (x/L) | degree | minimum of the fit | draws: median ± sd | 95% of draws | "
+                  "draws with a minimum inside | χ² / dof |", "|---|---|---|---|---|---|---|"]
+        for f in fits:
+            if "failure" in f:
+                lines.append(f"| — | — | {f['failure']} | | | | |")
+                continue
+            lines.append(f"| [{f['low']}, {f['high']}] | {f['degree']} | {f['x_min']:.3f}"
+                         f"{'' if f['inside'] else ' (window end)'} | "
+                         + (f"{f['median']:.3f} ± {f['sd']:.3f} | [{f['interval_95'][0]:.3f}, "
+                            f"{f['interval_95'][1]:.3f}]" if "median" in f else "— | —")
+                         + f" | {100 * f['share_inside']:.0f}% | {f['chi2']:.1f} / {f['dof']} |")
+        lines += ["", "The first row is the rule's fit; the others show how much the position hangs on "
+                  "the window and the degree. Caveat: neighbouring strips' T errors are treated as "
+                  "independent.", ""]
+    profile = (figures.get("fig5", {}).get("stats") or {}).get("cold_error_profile") or {}
+    if profile.get("jenkins"):
+        cold = theories_of(figures["fig5"]["layer"])["jenkins"]["walls"]["cold"]
+        plateau = theories_of(figures["fig5"]["layer"])["jenkins"].get("interior_error_percent")
+        lines += ["### Fig. 5d: the heat-flux error near the cold wall (rule 8)", "",
+                  f"Jenkins's error on 0.1 ≤ x/L ≤ 0.3, ± one standard error; the interior plateau is "
+                  f"{fmt(plateau, 2, '%')}. The detector's cold wall: "
+                  + (edge_text(edge_of(cold)) + f", p = {cold.get('error_edge_p_value'):.2g}"
+                     if edge_of(cold) else no_edge_reason(cold)) + ".", "",
+                  "| x/L | " + " | ".join(f"{p['x']:.3f}" for p in profile["jenkins"]) + " |",
+                  "|---|" + "---|" * len(profile["jenkins"]),
+                  "| error, % | " + " | ".join(f"{p['error']:+.1f} ± {p['se']:.1f}" for p in profile["jenkins"]) + " |",
+                  ""]
     return lines
+
+
+def sensitivity_section(result):
+    """Per figure and wall: the change-point edge with its 95% interval beside the threshold
+    detector's at τ = 2, 3, 5 (Jenkins)."""
+    lines = []
+    for r in result["figures"]:
+        th = r.get("thresholds")
+        if not th:
+            continue
+        if not lines:
+            lines = ["### How firm each edge is: the detector's sensitivity", "",
+                     "Heat-flux error edge from the wall in L (λ_wall), Jenkins: the change-point "
+                     "model (default) ± sd [95% interval], and the threshold detector at τ = 2, 3, 5 "
+                     "percentage points ± its sd. A firm edge moves little between the columns.", "",
+                     "| figure | wall | change-point | τ = 2 | τ = 3 | τ = 5 |", "|---|---|---|---|---|---|"]
+        for wall in ("cold", "hot"):
+            w = theories_of(r["layer"])["jenkins"]["walls"][wall]
+            cells = [edge_text(edge_of(w)) if edge_of(w) else no_edge_reason(w)]
+            for tau in THRESHOLDS:
+                t = th.get(str(tau))
+                if t is None:
+                    cells.append("—")
+                    continue
+                tw = theories_of(t)["jenkins"]["walls"][wall]
+                e = edge_of(tw)
+                cells.append(f"{e['edge']:.3f} ± {fmt(e['sd'])} ({e['edge_l']:.2f} λ)" if e
+                             else no_edge_reason(tw, with_p=False))
+            lines.append(f"| {r['name']} | {wall} | " + " | ".join(cells) + " |")
+    return lines + [""] if lines else []
+
+
+def _differences(figures, tally, mode):
+    """Plain reasons where the verdicts say *differs* or *not detected*."""
+    lines = ["### Where we differ, and the likely reasons", ""]
+    differs = [w for v in ("differs", "not detected", "not resolved", "absent", "elsewhere")
+               for w in tally.get(v, [])]
+    if not differs:
+        return lines + ["- None: every rule agrees or is inconclusive.", ""]
+    edge_rows = [w for w in differs if w.split()[-1] in ("cold", "hot")]
+    if edge_rows:
+        lines.append(
+            f"- **Edges away from 2.5 λ_wall, or none** ({', '.join(edge_rows)}). The change-point "
+            "edge is where the departure from the plateau starts, judged by a statistical test; the "
+            "paper judged by eye where the rise becomes visible on an axis spanning tens of "
+            "percent, which sits nearer the wall. The sensitivity table shows how far the "
+            "threshold detector moves the same edge. At ν̄ = 0.15 2.5 λ_wall is under three strips "
+            "and the first reported point is 1.5 strips from the wall, so such an edge rests on "
+            "few points. Where no layer is detected, the departure is within the noise of the "
+            "points next to the wall (the heat flux is small near the cold wall of an inelastic "
+            "system, so its percentage error is noisy).")
+    if any("dT/dx" in w for w in differs):
+        lines.append("- **dT/dx edge or minimum** (" + ", ".join(w for w in differs if "dT/dx" in w)
+                     + "): dT/dx's interior trend is shallow (its change is subtle, as the paper says "
+                     "of Fig. 5), so its edge and its minimum are less firmly placed than the heat-flux "
+                     "error's; the table of fits above shows the minimum's dependence on the window.")
+    if any("uniform" in w for w in differs):
+        lines.append("- **q not uniform within its errors** (" + ", ".join(w for w in differs if "uniform" in w)
+                     + "): at e = 1 q must be uniform, so this says q's standard errors are too small "
+                     "(or the strips' errors correlated, which the χ² ignores), not that energy is "
+                     "not conserved; see the scatter check's R for q.")
+    if any("fig5d" in w for w in differs):
+        lines.append("- **Fig. 5d's rise at x/L ≈ 0.2** is not where the detector puts the cold-wall "
+                     "layer, or there is none: at the cold wall of this inelastic system q is "
+                     "small, so the error's percentage is noisy; the profile above shows what the "
+                     "data allow.")
+    if any(w.startswith("fig8") for w in differs):
+        lines.append("- **Fig. 8** (" + ", ".join(w for w in differs if w.startswith("fig8")) + "): see "
+                     "the temperature-jump section: the no-slip BVP is given the MD's temperatures next "
+                     "to the walls, inside the layers.")
+    rest = [w for w in differs if not (w in edge_rows or "dT/dx" in w or "uniform" in w
+                                        or "fig5d" in w or w.startswith("fig8"))]
+    if rest:
+        lines.append("- **Interior errors and layer thicknesses** (" + ", ".join(rest) + "): see the "
+                     "tables above; an interior error outside the paper's stated range is a finding, "
+                     "not an artefact of the detector, whose plateau does not depend on the edge's "
+                     "position.")
+    return lines + [""]
 
 # ---------------------------------------------------------------- temperature-jump walls (issue 21)
 # Self-contained: reads only what `knudsen compare --fit-jump` writes into each figure's
@@ -606,29 +976,37 @@ def jump_summaries(result):
     return {record["name"]: record.get("compare", {}) for record in result.get("figures", [])}
 
 
+
 def write_report(docs):
     modes = [m for m in ("default", "full")
              if os.path.exists(os.path.join(docs, "paper", m, "results.json"))]
     results = {m: json.load(open(os.path.join(docs, "paper", m, "results.json"))) for m in modes}
     lines = ["# Reproducing the paper's Figures 2–8",
              "",
-             "Generated by `examples/paper/reproduce.py` (default lengths) and "
-             "`examples/paper/reproduce.py --full` (the paper's lengths); do not edit by hand.",
-             "Every number below comes from those runs; rerun either command to regenerate it.",
-             "Distances are from the wall in units of L; λ_wall = d/(6 ν̄_wall); the error-edge "
-             "uncertainty is one standard deviation (docs/knudsen-layer.md).",
+             "Generated by `examples/paper/reproduce.py` (default: a quarter of the paper's data, 2 "
+             "seeds) and `examples/paper/reproduce.py --full` (the paper's data length, 4 seeds); "
+             "do not edit by hand. Every number below comes from those runs; rerun either command "
+             "to regenerate it (`--report-only` rewrites this file from their results).",
+             "Distances are from the wall in units of L; λ_wall = d/(6 ν̄_wall); ± is one standard "
+             "deviation, [a, b] a 95% interval (docs/knudsen-layer.md).",
              ""]
     lines.append("## Run times (measured on this machine)")
     lines.append("")
-    lines.append("| mode | collisions per particle | wall time | MD jobs at a time |")
-    lines.append("|---|---|---|---|")
+    lines.append("| mode | collisions per particle | seeds per figure | wall time | MD jobs at a time |")
+    lines.append("|---|---|---|---|---|")
     for m in modes:
         r = results[m]
-        lines.append(f"| {m} | {r['lengths']} | {r['seconds'] / 60:.1f} min | {r['jobs']} |")
+        seeds = sorted({f.get("seeds", 1) for f in r["figures"]})
+        launcher = f" × {r['ranks']} ranks" if r.get("ranks", 1) > 1 else ""
+        lines.append(f"| {m} | {r['lengths']} | {', '.join(map(str, seeds))} | "
+                     f"{r['seconds'] / 60:.1f} min | {r['jobs']}{launcher} |")
     lines.append("")
     if modes:
-        lines += findings_section(results["full" if "full" in modes else "default"])
-        lines += temperature_jump_section(jump_summaries(results["full" if "full" in modes else "default"]))
+        main_result = results["full" if "full" in modes else "default"]
+        lines += method_section(main_result)
+        lines += scatter_section(main_result)
+        lines += findings_section(main_result)
+        lines += temperature_jump_section(jump_summaries(main_result))
     for m in modes:
         r = results[m]
         lines.append(f"## {m.capitalize()} lengths")
@@ -646,17 +1024,17 @@ def write_report(docs):
 
 
 def refresh_results(args):
-    """Adds what later versions of this script derive from a run (bvp_mismatch) to the
-    results.json of runs made before, from their report directories under --out."""
+    """Recomputes what this script derives from a run (derived_stats) into the results.json of
+    runs made before, from their run directories under --out where they still exist."""
     for mode in ("default", "full"):
         path = os.path.join(args.docs, "paper", mode, "results.json")
         if not os.path.exists(path):
             continue
         results = json.load(open(path))
         for record in results["figures"]:
-            report = os.path.join(args.out, mode, record["name"], "report")
-            if "bvp_mismatch" not in record and os.path.exists(os.path.join(report, "profiles.csv")):
-                record["bvp_mismatch"] = bvp_mismatch(report)
+            work = os.path.join(args.out, mode, record["name"])
+            if os.path.exists(os.path.join(work, "profiles.csv")):
+                record["stats"] = derived_stats(work)
         with open(path + ".tmp", "w") as f:
             json.dump(results, f, indent=1)
         os.replace(path + ".tmp", path)
@@ -668,10 +1046,18 @@ def main():
     parser.add_argument("--full", action="store_true", help="the paper's run lengths")
     parser.add_argument("--fraction", type=float, default=0.25,
                         help="default mode: share of the paper's data collection (default 0.25)")
-    parser.add_argument("--collect", type=int, help="collisions per particle to collect (overrides)")
+    parser.add_argument("--collect", type=int,
+                        help="collisions per particle to collect, all seeds together (overrides)")
     parser.add_argument("--equilibrate", type=int, help="collisions per particle to equilibrate")
+    parser.add_argument("--seeds", type=int,
+                        help="independent seeds per figure, each collecting 1/K of the data "
+                             "(default 4 with --full, 2 otherwise)")
+    parser.add_argument("--ranks", type=int, default=2,
+                        help="MPI ranks per figure when knudsen has MPI and mpirun exists "
+                             "(default 2; 1: in one process)")
     parser.add_argument("--figures", nargs="+", default=list(FIGURES), choices=list(FIGURES))
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--jobs", type=int,
+                        help="figures at a time (default: the cores divided by --ranks)")
     parser.add_argument("--knudsen", default=os.path.join(ROOT, "build", "cli", "knudsen"))
     parser.add_argument("--out", default=os.path.join(ROOT, "out", "paper"),
                         help="where the runs go (default out/paper)")
@@ -688,6 +1074,17 @@ def main():
     if not os.access(args.knudsen, os.X_OK):
         sys.exit(f"reproduce.py: no knudsen executable at {args.knudsen}; build first "
                  "(bash scripts/build.sh) or pass --knudsen")
+    if args.seeds is None:
+        args.seeds = 4 if args.full else 2
+    if args.seeds < 1 or args.ranks < 1:
+        sys.exit("reproduce.py: --seeds and --ranks must be at least 1")
+    args.launcher = mpi_launcher(args.knudsen, min(args.ranks, args.seeds))
+    ranks = int(args.launcher[-1]) if args.launcher else 1
+    if args.jobs is None:
+        args.jobs = max(1, (os.cpu_count() or 1) // ranks)
+    print(f"reproduce.py: {args.seeds} seeds per figure, "
+          + (f"under {' '.join(args.launcher)}" if args.launcher else "in one process (no MPI)")
+          + f", {args.jobs} figure(s) at a time", flush=True)
     mode = "full" if args.full else "default"
     mode_dir = os.path.join(args.out, mode)
     docs_dir = os.path.join(args.docs, "paper", mode)
@@ -709,7 +1106,8 @@ def main():
     lengths = ("the paper's" if args.full else
                (f"{args.collect:,} collected" if args.collect else f"{args.fraction:g} of the paper's collection")
                + f", equilibration {'min(paper, 5,000)' if not args.equilibrate else f'{args.equilibrate:,}'}")
-    results = dict(mode=mode, lengths=lengths, jobs=args.jobs, seconds=time.time() - started,
+    results = dict(mode=mode, lengths=lengths, jobs=args.jobs, ranks=ranks, seeds=args.seeds,
+                   seconds=time.time() - started,
                    figures=[records[n] for n in args.figures if n in records], failures=failures)
     with open(os.path.join(docs_dir, "results.json.tmp"), "w") as f:
         json.dump(results, f, indent=1)
