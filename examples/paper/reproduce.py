@@ -22,6 +22,7 @@ the results.json of every mode that has been run (--report-only: from those alon
 """
 import argparse
 import concurrent.futures
+import glob
 import json
 import os
 import re
@@ -151,18 +152,30 @@ def run_figure(name, args, mode_dir, docs_dir):
     work = os.path.join(mode_dir, name)
     os.makedirs(work, exist_ok=True)
     log = os.path.join(work, "log.txt")
-    open(log, "w").close()
     scene = os.path.join(work, name + ".toml")
-    with open(scene, "w") as f:
-        f.write(scaled_scene(scene_text, collect, equilibrate))
+    text = scaled_scene(scene_text, collect, equilibrate)
     knudsen = args.knudsen
     profiles = os.path.join(work, "profiles.csv")
+    summary_path = os.path.join(work, "md.json")
+    same_scene = os.path.exists(scene) and open(scene).read() == text
+    done = (args.resume and same_scene and os.path.exists(profiles) and os.path.exists(summary_path)
+            and json.load(open(summary_path)).get("replicas", 1) == args.seeds)
+    interrupted = (args.resume and same_scene and not done
+                   and bool(glob.glob(os.path.join(work, "run.h5.checkpoint*"))))
+    if not args.resume:
+        open(log, "w").close()
+    with open(scene + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(scene + ".tmp", scene)
     started = time.time()
-    run((args.launcher or []) +
-        [knudsen, "md", scene, "--replicas", str(args.seeds), "-o", os.path.join(work, "run.h5"),
-         "--csv", profiles, "--summary", os.path.join(work, "md.json"), "--checkpoint", "60"],
-        log, env=mpi_environment() if args.launcher else None)
-    md_seconds = time.time() - started
+    if not done:
+        run((args.launcher or []) +
+            [knudsen, "md", scene, "--replicas", str(args.seeds), "-o", os.path.join(work, "run.h5"),
+             "--csv", profiles, "--summary", summary_path, "--checkpoint", "60"]
+            + (["--resume"] if interrupted else []),
+            log, env=mpi_environment() if args.launcher else None)
+    md_seconds = (json.load(open(summary_path)).get("wall_seconds", 0.0) if done or interrupted
+                  else time.time() - started)
     layer = json.loads(run([knudsen, "layer", "--input", profiles, "--theory", "both", "--json"], log))
     thresholds = {str(tau): json.loads(run([knudsen, "layer", "--input", profiles, "--theory", "both",
                                             "--json", "--edge-method", "threshold", "--threshold",
@@ -243,15 +256,20 @@ def edge_text(e, lam=True):
     return text
 
 
-def no_edge_reason(wall, key="error_edge", with_p=True):
-    """'none (no layer, p = 0.58)': why `knudsen layer` reports no edge, in short (its note's
-    first clause that is not about masked points or the p-value)."""
+def why_no_edge(wall, key="error_edge", with_p=True):
+    """'no layer, p = 0.58': why `knudsen layer` reports no edge, in short (its note's first
+    clause that is not about masked points or the p-value)."""
     clauses = [c.strip() for c in (wall.get(key + "_note") or "").split("; ")]
     clauses = [c.split(":")[0] for c in clauses
                if c and not c.startswith("p =") and "are left out" not in c]
     p = wall.get(key + "_p_value")
-    parts = clauses[:1] + ([f"p = {p:.2g}"] if p is not None and with_p else [])
-    return "none" + (f" ({', '.join(parts)})" if parts else "")
+    return ", ".join(clauses[:1] + ([f"p = {p:.2g}"] if p is not None and with_p else []))
+
+
+def no_edge_reason(wall, key="error_edge", with_p=True):
+    """'none (no layer, p = 0.58)'."""
+    why = why_no_edge(wall, key, with_p)
+    return "none" + (f" ({why})" if why else "")
 
 
 def figure_section(record, mode):
@@ -559,12 +577,12 @@ def _layers_differ_row(name, record, note):
     first = (record.get("stats") or {}).get("first_x")
     if h is None:
         return (f"| {name} | 5 | the two layers differ in thickness (dense cold wall, dilute hot wall) | "
-                f"no hot-wall edge ({no_edge_reason(walls['hot'])}) {note('inconclusive', f'{name} layers')} |")
+                f"no hot-wall edge ({why_no_edge(walls['hot'])}) {note('inconclusive', f'{name} layers')} |")
     if c is None:
         bound = f"thinner than the first reported point ({fmt(first)} L)" if first else "not resolved"
         a = ("agrees" if first is not None and h["low"] is not None and h["low"] > first else "inconclusive")
         return (f"| {name} | 5 | the two layers differ in thickness (dense cold wall, dilute hot wall) | "
-                f"(a) cold: none ({no_edge_reason(walls['cold'])}), i.e. {bound}; hot "
+                f"(a) cold: none ({why_no_edge(walls['cold'])}), i.e. {bound}; hot "
                 f"{edge_text(h, lam=False)} L {note(a, f'{name} layers (a)')}; (b) in λ_wall: hot "
                 f"{_lambda_cell(h)}, the cold one not measured {note('inconclusive', f'{name} layers (b)')} |")
     d, sd, z = paper_stats.difference(h["edge"], h["sd"] or float("inf"), c["edge"], c["sd"] or float("inf"))
@@ -615,7 +633,7 @@ def _fig5d_row(record, note):
     p = cold.get("error_edge_p_value")
     if e is None:
         verdict = "absent" if p is not None and p >= 0.01 else "no value"
-        text = f"no cold-wall layer detected ({no_edge_reason(cold)})"
+        text = f"no cold-wall layer detected ({why_no_edge(cold)})"
     else:
         verdict = ("present" if e["low"] is not None and e["high"] is not None and e["low"] <= 0.2 <= e["high"]
                    else "elsewhere")
@@ -736,17 +754,25 @@ def _differences(figures, tally, mode):
     if not differs:
         return lines + ["- None: every rule agrees or is inconclusive.", ""]
     edge_rows = [w for w in differs if w.split()[-1] in ("cold", "hot")]
-    if edge_rows:
+    missed = [w for w in edge_rows if w in tally.get("not detected", [])]
+    away = [w for w in edge_rows if w not in missed]
+    if away:
         lines.append(
-            f"- **Edges away from 2.5 λ_wall, or none** ({', '.join(edge_rows)}). The change-point "
-            "edge is where the departure from the plateau starts, judged by a statistical test; the "
-            "paper judged by eye where the rise becomes visible on an axis spanning tens of "
-            "percent, which sits nearer the wall. The sensitivity table shows how far the "
-            "threshold detector moves the same edge. At ν̄ = 0.15 2.5 λ_wall is under three strips "
-            "and the first reported point is 1.5 strips from the wall, so such an edge rests on "
-            "few points. Where no layer is detected, the departure is within the noise of the "
-            "points next to the wall (the heat flux is small near the cold wall of an inelastic "
-            "system, so its percentage error is noisy).")
+            f"- **Edges away from 2.5 λ_wall** ({', '.join(away)}). The change-point edge is where "
+            "the departure from the plateau starts, judged by a statistical test; the paper judged "
+            "by eye, on an axis spanning tens of percent, where the rise becomes visible, which is "
+            "nearer the wall than where it starts. The sensitivity table shows how far the "
+            "threshold detector moves the same edge."
+            + (" At ν̄ = 0.15, 2.5 λ_wall is under three strips and the first reported point is 1.5 "
+               "strips from the wall, so an edge there rests on few points."
+               if any(w.startswith("fig8a") for w in away) else ""))
+    if missed:
+        lines.append(
+            f"- **No layer detected** ({', '.join(missed)}): the departure from the plateau is "
+            "within the noise of these runs (the test's p is in the table). Near the cold wall of "
+            "an inelastic system q is small, so its percentage error is noisy; elsewhere a longer "
+            "run or more seeds would be needed"
+            + (" — this is the default mode's shorter run" if mode != "full" else "") + ".")
     if any("dT/dx" in w for w in differs):
         lines.append("- **dT/dx edge or minimum** (" + ", ".join(w for w in differs if "dT/dx" in w)
                      + "): dT/dx's interior trend is shallow (its change is subtle, as the paper says "
@@ -762,12 +788,12 @@ def _differences(figures, tally, mode):
                      "layer, or there is none: at the cold wall of this inelastic system q is "
                      "small, so the error's percentage is noisy; the profile above shows what the "
                      "data allow.")
-    if any(w.startswith("fig8") for w in differs):
-        lines.append("- **Fig. 8** (" + ", ".join(w for w in differs if w.startswith("fig8")) + "): see "
+    if any(w in ("fig8a", "fig8c") for w in differs):
+        lines.append("- **Fig. 8** (" + ", ".join(w for w in differs if w in ("fig8a", "fig8c")) + "): see "
                      "the temperature-jump section: the no-slip BVP is given the MD's temperatures next "
                      "to the walls, inside the layers.")
     rest = [w for w in differs if not (w in edge_rows or "dT/dx" in w or "uniform" in w
-                                        or "fig5d" in w or w.startswith("fig8"))]
+                                        or "fig5d" in w or w in ("fig8a", "fig8c"))]
     if rest:
         lines.append("- **Interior errors and layer thicknesses** (" + ", ".join(rest) + "): see the "
                      "tables above; an interior error outside the paper's stated range is a finding, "
@@ -1063,6 +1089,11 @@ def main():
                         help="where the runs go (default out/paper)")
     parser.add_argument("--docs", default=os.path.join(ROOT, "docs"),
                         help="where the report and figures go (default docs/)")
+    parser.add_argument("--resume", action="store_true",
+                        help="keep the MD of figures already run with the same scene and seeds "
+                             "(only their analysis is redone), continue interrupted ones from "
+                             "their checkpoints (md --resume), and keep the results of figures "
+                             "not named by --figures")
     parser.add_argument("--report-only", action="store_true",
                         help="rewrite docs/paper-reproduction.md from the results.json of the "
                              "modes already run (and their run directories under --out), no MD")
@@ -1106,9 +1137,13 @@ def main():
     lengths = ("the paper's" if args.full else
                (f"{args.collect:,} collected" if args.collect else f"{args.fraction:g} of the paper's collection")
                + f", equilibration {'min(paper, 5,000)' if not args.equilibrate else f'{args.equilibrate:,}'}")
+    previous = os.path.join(docs_dir, "results.json")
+    if args.resume and os.path.exists(previous):  # keep the figures this run did not redo
+        for record in json.load(open(previous)).get("figures", []):
+            records.setdefault(record["name"], record)
     results = dict(mode=mode, lengths=lengths, jobs=args.jobs, ranks=ranks, seeds=args.seeds,
                    seconds=time.time() - started,
-                   figures=[records[n] for n in args.figures if n in records], failures=failures)
+                   figures=[records[n] for n in FIGURES if n in records], failures=failures)
     with open(os.path.join(docs_dir, "results.json.tmp"), "w") as f:
         json.dump(results, f, indent=1)
     os.replace(os.path.join(docs_dir, "results.json.tmp"), os.path.join(docs_dir, "results.json"))

@@ -63,6 +63,13 @@ numbers=$(grep -n "^## Against the paper" "$work/docs/paper-reproduction.md" | c
 grep -q "^| fig7 | 2 | 28 | " "$work/docs/paper-reproduction.md" || fail "report lacks fig7's scatter-check row"
 [ "$(grep -c "^| fig7 | \(cold\|hot\) | " "$work/docs/paper-reproduction.md")" = 2 ] \
   || fail "report lacks fig7's detector-sensitivity rows"
+# --resume keeps a finished figure's MD (same scene, same seeds) and redoes only its analysis
+"$py" "$source_dir/examples/paper/reproduce.py" --knudsen "$knudsen" --figures fig7 \
+  --collect 100 --equilibrate 100 --jobs 1 --out "$work/runs" --docs "$work/docs" --resume \
+  > "$work/log3.txt" 2>&1 || fail "--resume failed: $(tail -5 "$work/log3.txt")"
+[ "$(grep -c '^\$ .* md .*--replicas 2' "$work/runs/default/fig7/log.txt")" = 1 ] \
+  || fail "--resume ran the finished figure's MD again"
+grep -q "^| fig7 | 2 | 28 | " "$work/docs/paper-reproduction.md" || fail "--resume lost the report's rows"
 # --report-only rewrites the report from results.json, without MD
 rm "$work/docs/paper-reproduction.md"
 "$py" "$source_dir/examples/paper/reproduce.py" --report-only --out "$work/runs" --docs "$work/docs" \
