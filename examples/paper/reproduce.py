@@ -234,13 +234,16 @@ def edge_of(wall, key="error_edge"):
     method). An open interval end (or an unbounded sd) is None."""
     if wall.get(key) is None:
         return None
-    lam = wall["lambda_wall"]
+    # ℓ/λ_wall at the edge as knudsen layer gives it (λ_wall from the mean ν between the wall and
+    # the edge: the paper's definition); the interval and sd in λ use that same λ_wall
+    edge_l = wall.get(key + "_lambda") or wall[key] / wall["lambda_wall"]
+    lam = wall[key] / edge_l
     low, high = (wall.get(key + "_interval") or [None, None])
     sd = wall.get(key + "_uncertainty")
 
     def over(v):
         return None if v is None else v / lam
-    return dict(edge=wall[key], sd=sd, low=low, high=high, lam=lam, edge_l=wall[key] / lam,
+    return dict(edge=wall[key], sd=sd, low=low, high=high, lam=lam, edge_l=edge_l,
                 sd_l=over(sd), low_l=over(low), high_l=over(high),
                 p=wall.get(key + "_p_value"), method=wall.get(key + "_method", "threshold"))
 
@@ -369,9 +372,10 @@ def method_section(result):
         "quadratic) plus a departure A((s − ℓ)/(s − s₀))² inside the edge s at each wall, fitted "
         "with the profile's full covariance; a layer is reported where the likelihood-ratio test "
         "against the plateau alone gives p < 0.01; the 95% interval is the profile likelihood's "
-        "(95% coverage of planted edges on synthetic profiles). λ_wall = d/(6 ν̄_wall), ν̄_wall "
-        "the mean ν between the wall and (ℓ/λ)_wall = 2.5 (the paper's definition); an edge in λ "
-        "is its distance divided by that λ_wall. The interior error is the error model's plateau "
+        "(95% coverage of planted edges on synthetic profiles). An edge in λ_wall is ℓ/λ_wall "
+        "with λ_wall = d/(6 ν̄_wall), ν̄_wall the mean ν between the wall and the edge (the "
+        "paper's definition); its sd and 95% interval are divided by the same λ_wall. The "
+        "(ℓ/λ)_wall = 2.5 and 5 positions are the paper's lines. The interior error is the error model's plateau "
         "at x = L/2 with its standard deviation.",
         "",
         "**Verdict rules.** Each paper statement is turned into a rule that the numbers can fail; "
@@ -405,8 +409,9 @@ def method_section(result):
         "and 4,000 parametric draws of the coefficients (their covariance scaled by χ²/dof when "
         "that exceeds 1). *Present* when at least 95% of the draws have their minimum strictly "
         "inside the window (not on its end); then agrees when 0.75 lies in the draws' 95% "
-        "interval, differs otherwise; *not resolved* when fewer than 95% do. Other windows and "
-        "degrees are shown as its sensitivity.",
+        "interval, differs otherwise; *not resolved* when fewer than 95% do. The window and "
+        "degree were chosen on an earlier full-length two-seed run of Fig. 2 (not this one); "
+        "other windows and degrees are shown as its sensitivity.",
         "7. *q is uniform at e = 1* (Figs. 2–4): energy conservation demands it exactly, so this "
         "tests the measured q and its standard errors: χ² of the strips' deviations from their "
         "weighted mean, n − 1 degrees of freedom; uniform when p ≥ 0.01 (strips taken as "
@@ -585,8 +590,12 @@ def _layers_differ_row(name, record, note):
                 f"(a) cold: none ({why_no_edge(walls['cold'])}), i.e. {bound}; hot "
                 f"{edge_text(h, lam=False)} L {note(a, f'{name} layers (a)')}; (b) in λ_wall: hot "
                 f"{_lambda_cell(h)}, the cold one not measured {note('inconclusive', f'{name} layers (b)')} |")
-    d, sd, z = paper_stats.difference(h["edge"], h["sd"] or float("inf"), c["edge"], c["sd"] or float("inf"))
-    dl, sdl, zl = paper_stats.difference(h["edge_l"], h["sd_l"] or float("inf"), c["edge_l"], c["sd_l"] or float("inf"))
+    if h["sd"] is None or c["sd"] is None:  # an open interval: no sd to compare with
+        return (f"| {name} | 5 | the two layers differ in thickness (dense cold wall, dilute hot wall) | "
+                f"cold {edge_text(c)}, hot {edge_text(h)}: an open interval "
+                f"{note('inconclusive', f'{name} layers')} |")
+    d, sd, z = paper_stats.difference(h["edge"], h["sd"], c["edge"], c["sd"])
+    dl, sdl, zl = paper_stats.difference(h["edge_l"], h["sd_l"], c["edge_l"], c["sd_l"])
     a = "agrees" if z > 2 else "differs"
     b = "agrees" if abs(zl) <= 2 else "differs"
     return (f"| {name} | 5 | the two layers differ in thickness (dense cold wall, dilute hot wall) | "
@@ -600,7 +609,8 @@ def _slope_minimum_row(record, note):
     fits = (record.get("stats") or {}).get("slope_minimum") or []
     paper = "dT/dx has a local minimum at x/L = 0.75 (Fig. 2c)"
     if not fits or "failure" in fits[0]:
-        return f"| fig2 | 6 | {paper} | {(fits[0].get('failure') if fits else 'no T_se')} {note('no value', 'fig2 dT/dx minimum')} |"
+        why = (fits[0]["failure"] if fits else "not computed (no T_se, or the run directory is gone)")
+        return f"| fig2 | 6 | {paper} | {why} {note('no value', 'fig2 dT/dx minimum')} |"
     f = fits[0]
     if f["share_inside"] < 0.95:
         verdict = "not resolved"
@@ -828,8 +838,8 @@ def temperature_jump_section(summaries):
     rows, fits, verdict, walls_seen = [], [], {}, []
     for name in JUMP_FIGURES:
         s = summaries.get(name)
-        if not s or "jenkins" not in s.get("results", {}):
-            continue
+        if not s or "mismatch" not in s.get("results", {}).get("jenkins", {}).get("bvp", {}):
+            continue  # no run, or one from before compare measured the mismatch
         r = s["results"]["jenkins"]
         jump = r.get("bvp_jump", {})
         kinetic, fitted = jump.get("kinetic"), jump.get("fitted")
@@ -1040,6 +1050,11 @@ def write_report(docs):
         if r.get("failures"):
             lines.append("**Failures:** " + "; ".join(r["failures"]))
             lines.append("")
+        if any("seeds" not in record for record in r["figures"]):
+            lines += ["**Stale:** these results were made by an earlier reproduce.py (one seed, "
+                      "before the change-point detector and the seeds' scatter check); rerun "
+                      f"`examples/paper/reproduce.py{' --full' if m == 'full' else ''}` to refresh "
+                      "them.", ""]
         for record in r["figures"]:
             lines += figure_section(record, m)
     path = os.path.join(docs, "paper-reproduction.md")
