@@ -78,7 +78,8 @@ def slope_minimum(x, T, T_se, low, high, degree=4, draws=4000, seed=1):
     its uncertainty from `draws` parametric draws of the coefficients (their covariance scaled up
     by chi2/dof when that exceeds 1). A draw whose minimum falls on the window's end has none
     inside. Returns x_min (of the fit), the draws' median, 68% and 95% intervals (of the draws
-    with a minimum inside), share_inside, chi2, dof, points."""
+    with a minimum inside), share_inside, share_at_low (draws with the minimum on the window's low
+    end: dT/dx rising all through it), chi2, dof, points."""
     x, T, s = (np.asarray(a, float) for a in (x, T, T_se))
     m = (x >= low - 1e-12) & (x <= high + 1e-12) & np.isfinite(T) & (s > 0)
     x, T, s = x[m], T[m], s[m]
@@ -96,14 +97,16 @@ def slope_minimum(x, T, T_se, low, high, degree=4, draws=4000, seed=1):
 
     def minima(c):
         k = np.argmin(slope_basis @ c[1:], axis=0)
-        return grid[k] + centre, (k > 0) & (k < len(grid) - 1)
+        return grid[k] + centre, (k > 0) & (k < len(grid) - 1), k == 0
 
-    x_min, inside = (v[0] for v in minima(coefficients[:, None]))
+    x_min, inside, _ = (v[0] for v in minima(coefficients[:, None]))
     rng = np.random.default_rng(seed)
-    xd, ind = minima(rng.multivariate_normal(coefficients, covariance, size=draws).T)
+    xd, ind, at_low = minima(rng.multivariate_normal(coefficients, covariance, size=draws).T)
     xs = xd[ind]
     share = len(xs) / draws
-    out = dict(x_min=float(x_min), inside=bool(inside), share_inside=share, chi2=chi2, dof=dof,
+    # share_at_low: draws whose dT/dx rises over the whole window (no fall before the minimum)
+    out = dict(x_min=float(x_min), inside=bool(inside), share_inside=share,
+               share_at_low=float(np.mean(at_low)), chi2=chi2, dof=dof,
                points=len(x), low=low, high=high, degree=degree)
     if len(xs):
         out.update(median=float(np.median(xs)), sd=float(np.std(xs)),

@@ -352,8 +352,13 @@ def method_section(result):
                 if max(ranks, default=1) > 1 else ", one seed after the other in one process")
              + ". Every seed equilibrates fully and then collects 1/K of the data length, so that "
              "the K seeds together collect "
-             + ("the paper's data length (e.g. Fig. 2: 4 × 25,000 = 100,000 collisions per particle)"
-                if mode == "full" else "the default mode's share of the paper's data length")
+             + ("the paper's data length" if mode == "full" else
+                "the default mode's share of the paper's data length")
+             + ("" if not figures else
+                f" (e.g. {figures[0]['name']}: {figures[0].get('seeds', 1)} × "
+                f"{figures[0]['collect'] / figures[0].get('seeds', 1):,.0f} = "
+                f"{figures[0]['collect']:,} collisions per particle, paper "
+                f"{figures[0]['paper_collect']:,})")
              + ". The seeds are combined as `knudsen combine` does: the mean profile, and the standard "
              "error of the mean from each seed's block-averaging errors, checked against the seeds' "
              "scatter: R = √(χ²/dof) per quantity, χ² over strips and seeds of the deviations from "
@@ -783,11 +788,34 @@ def _differences(figures, tally, mode):
             "an inelastic system q is small, so its percentage error is noisy; elsewhere a longer "
             "run or more seeds would be needed"
             + (" — this is the default mode's shorter run" if mode != "full" else "") + ".")
-    if any("dT/dx" in w for w in differs):
-        lines.append("- **dT/dx edge or minimum** (" + ", ".join(w for w in differs if "dT/dx" in w)
-                     + "): dT/dx's interior trend is shallow (its change is subtle, as the paper says "
-                     "of Fig. 5), so its edge and its minimum are less firmly placed than the heat-flux "
-                     "error's; the table of fits above shows the minimum's dependence on the window.")
+    edges_dTdx = [w for w in differs if w.endswith("dT/dx")]
+    if edges_dTdx:
+        lines.append("- **dT/dx edges** (" + ", ".join(edges_dTdx) + "): dT/dx changes less sharply "
+                     "than the heat-flux error (subtle, as the paper says of Fig. 5), so its edge is "
+                     "less firmly placed; compare each figure's table, where both edges stand side "
+                     "by side.")
+    if "fig2 dT/dx minimum" in differs:
+        f = ((figures.get("fig2", {}).get("stats") or {}).get("slope_minimum") or [{}])[0]
+        text = "- **Fig. 2c's minimum of dT/dx**: "
+        if "median" in f:
+            text += (f"the fit puts it at x/L = {f['median']:.3f} ± {f['sd']:.3f} (95% of the draws "
+                     f"with a minimum: [{f['interval_95'][0]:.3f}, {f['interval_95'][1]:.3f}]) "
+                     "against the paper's 0.75")
+            at_low = f.get("share_at_low", 0.0)
+            if f["share_inside"] < 0.95 and at_low >= 0.5 * (1 - f["share_inside"]):
+                text += (f", but in {100 * at_low:.0f}% of the draws dT/dx does not fall before it "
+                         "within the window: on the cold side of the minimum dT/dx declines only "
+                         "slowly (as Fourier's law with a conductivity growing with T requires), and "
+                         "the runs resolve that decline only in part, so the minimum is not "
+                         "established by rule 6")
+            elif f["share_inside"] < 0.95:
+                text += (f", but in {100 * (1 - f['share_inside'] - at_low):.0f}% of the draws dT/dx "
+                         "still falls at the window's hot end, so the minimum is not established by "
+                         "rule 6")
+            text += "; the table of fits shows how the position hangs on the window and degree."
+        else:
+            text += "no fit (" + f.get("failure", "no data") + ")."
+        lines.append(text)
     if any("uniform" in w for w in differs):
         lines.append("- **q not uniform within its errors** (" + ", ".join(w for w in differs if "uniform" in w)
                      + "): at e = 1 q must be uniform, so this says q's standard errors are too small "

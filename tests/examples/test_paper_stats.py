@@ -73,7 +73,11 @@ def test_slope_minimum_covers_a_planted_minimum():
     # no minimum: T' falls steadily (T concave) -> the draws put it on the window's end
     f = paper_stats.slope_minimum(x, 1.0 + x - 0.3 * x**2 + se * rng.standard_normal(len(x)), se,
                                   0.5, 0.9, degree=4, draws=1000)
-    assert f["share_inside"] < 0.5, f
+    assert f["share_inside"] < 0.5 and f["share_at_low"] < 0.05, f  # its minimum: the hot end
+    # T' rising all through the window: the minimum is on its low (cold) end
+    f = paper_stats.slope_minimum(x, 1.0 + x + 2 * x**3 + se * rng.standard_normal(len(x)), se,
+                                  0.5, 0.9, degree=4, draws=1000)
+    assert f["share_at_low"] > 0.9, f
     assert "failure" in paper_stats.slope_minimum(x[:5], truth[:5], se[:5], 0.5, 0.9)
 
 
