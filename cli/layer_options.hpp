@@ -1,8 +1,8 @@
 #pragma once
 // The Knudsen-layer detector's options, shared by `knudsen layer` and `knudsen compare`:
 // --edge-method change-point (the default) or threshold, the threshold method's --threshold and
-// --dTdx-threshold, the change-point model's --onset-power. Their meaning (a threshold given
-// without --edge-method selects the threshold method) is compare::layer_settings'.
+// --dTdx-threshold, the change-point model's --onset-power and --onset-power-max. Their meaning (a
+// threshold given without --edge-method selects the threshold method) is compare::layer_settings'.
 
 #include <memory>
 #include <optional>
@@ -16,7 +16,7 @@ namespace knudsen::cli {
 
 struct LayerOptionState {
   std::optional<std::string> method;
-  std::optional<double> threshold, dTdx_threshold, onset_power;
+  std::optional<double> threshold, dTdx_threshold, onset_power, onset_power_max;
 };
 
 inline std::shared_ptr<LayerOptionState> add_layer_options(CLI::App& app) {
@@ -31,6 +31,9 @@ inline std::shared_ptr<LayerOptionState> add_layer_options(CLI::App& app) {
                  fmt::format("Change-point method: the power m of the departure's onset, A ((edge "
                              "- s)/(edge - s0))^m (default {}: the lowest with a smooth onset)",
                              defaults.error_model.min_power));
+  app.add_option("--onset-power-max", state->onset_power_max,
+                 "Change-point method: m free between --onset-power and this (the edge's interval "
+                 "then holds the shape's uncertainty too; slower)");
   app.add_option("--threshold", state->threshold,
                  fmt::format("Threshold method (selects it unless --edge-method says otherwise): "
                              "departure of the heat-flux error from its interior plateau that "
@@ -47,7 +50,7 @@ inline std::shared_ptr<LayerOptionState> add_layer_options(CLI::App& app) {
 // At run time, once the options are parsed.
 inline compare::LayerSettings layer_settings(const LayerOptionState& state) {
   return compare::layer_settings(state.method, state.threshold, state.dTdx_threshold,
-                                 state.onset_power);
+                                 state.onset_power, state.onset_power_max);
 }
 
 }  // namespace knudsen::cli

@@ -25,7 +25,8 @@ void validate(const LayerSettings& settings) {
 LayerSettings layer_settings(const std::optional<std::string>& method,
                              const std::optional<double>& threshold,
                              const std::optional<double>& dTdx_threshold,
-                             const std::optional<double>& onset_power) {
+                             const std::optional<double>& onset_power,
+                             const std::optional<double>& onset_power_max) {
   LayerSettings settings;
   const bool thresholds_given = threshold || dTdx_threshold;
   if (method && *method != "change-point" && *method != "threshold") {
@@ -47,6 +48,16 @@ LayerSettings layer_settings(const std::optional<std::string>& method,
     }
     for (ChangePointSettings* model : {&settings.error_model, &settings.dTdx_model}) {
       model->min_power = model->max_power = *onset_power;
+    }
+  }
+  if (onset_power_max) {  // m free in [onset power, largest]
+    const double low = settings.error_model.min_power;
+    if (!(*onset_power_max >= low && *onset_power_max <= 10.0)) {
+      throw InputError(fmt::format("--onset-power-max must lie in [--onset-power ({}), 10], got {}",
+                                   low, *onset_power_max));
+    }
+    for (ChangePointSettings* model : {&settings.error_model, &settings.dTdx_model}) {
+      model->max_power = *onset_power_max;
     }
   }
   validate(settings);

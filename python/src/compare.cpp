@@ -137,13 +137,13 @@ q_theory = -K dT/dx - M dn/dx (eqs 7, 8), the input's other columns, and q_error
          std::optional<double> L_over_d, const std::string& g0,
          const std::optional<std::string>& edge_method, std::optional<double> threshold,
          std::optional<double> dTdx_threshold, std::optional<double> onset_power,
-         const py::kwargs& input_given) {
+         std::optional<double> onset_power_max, const py::kwargs& input_given) {
         const compare::InputOptions o = input_options(input_given, "layer");
         std::string input;
         const compare::ProfileFile file = read(
             profile, compare::read_options(o, L_over_d.value_or(std::nan(""))), input, "layer");
-        const compare::LayerSettings settings =
-            compare::layer_settings(edge_method, threshold, dTdx_threshold, onset_power);
+        const compare::LayerSettings settings = compare::layer_settings(
+            edge_method, threshold, dTdx_threshold, onset_power, onset_power_max);
         compare::LayerAnalysis analysis;
         {
           py::gil_scoped_release release;
@@ -157,6 +157,7 @@ q_theory = -K dT/dx - M dn/dx (eqs 7, 8), the input's other columns, and q_error
       py::arg("L_over_d") = py::none(), py::arg("g0") = "carnahan-starling",
       py::arg("edge_method") = py::none(), py::arg("threshold") = py::none(),
       py::arg("dTdx_threshold") = py::none(), py::arg("onset_power") = py::none(),
+      py::arg("onset_power_max") = py::none(),
       (std::string(
            R"(Where the Knudsen layer ends at each wall (paper Section 4), as `knudsen layer --json`.
 
@@ -169,7 +170,8 @@ departure with the profile's standard errors, a test for a layer at each wall, 9
 the departure of the heat-flux error from its interior plateau that marks the layer, in
 percentage points (default 5); dTdx_threshold: that of dT/dx from its interior trend, as a
 fraction of the interior's largest |dT/dx| (default 0.2); onset_power: the change-point model's
-power of the departure's onset (default 2). As the command's options of the same names.
+power of the departure's onset (default 2); onset_power_max: that power free between
+onset_power and this. As the command's options of the same names.
 
 Returns the dict `knudsen layer --json` prints, key for key: for one theory {"convention",
 "theory", "walls": {"cold": {...}, "hot": {...}}, "layer_share", "interior_error_percent", ...,

@@ -67,6 +67,28 @@ assert m["dof"] == 28 - 2 - 2 and m["chi2"] < 1, m   # plateau (2) and the layer
 assert len(m["plateau"]) == 2 and len(m["plateau_covariance"]) == 2, m
 assert j["error_masked_x"] == [], j
 PY
+# a steeper departure (m = 3, edge 0.2): the default m = 2 puts the edge nearer the wall (the
+# shape is a convention); with --onset-power-max 6 the shape is fitted too, m = 3 and the edge 0.2
+# come back, and the interval widens with the shape's uncertainty
+awk -F, 'BEGIN { OFS = "," } /^#/ { next } $1 == "x" { print "x,nu,T,q,nu_se,T_se,q_se"; next }
+         { e = $1 < 0.2 ? 0.25 * ((0.2 - $1) / 0.15) ^ 3 : 0; q = $6 / (1 + e);
+           print $1, $2, $3, q, 3e-4 * $2, 5e-4 * $3, 2e-3 * (q < 0 ? -q : q) }' \
+  "$work/flux.csv" > "$work/steeper.csv"
+"$knudsen" layer --theory jenkins --e 1 --L-over-d 35 --input "$work/steeper.csv" --json > "$work/m2.json" || fail "layer (m = 3 planted) failed"
+"$knudsen" layer --theory jenkins --e 1 --L-over-d 35 --input "$work/steeper.csv" --json --onset-power-max 6 \
+  > "$work/free.json" || fail "layer --onset-power-max failed"
+$py - "$work/m2.json" "$work/free.json" <<'PY' || fail "a free onset power"
+import json, sys
+fixed, free = (json.load(open(p)) for p in sys.argv[1:3])
+c = fixed["walls"]["cold"]
+assert c["error_edge_shape_power"] == 2 and c["error_edge"] < 0.18, c
+c = free["walls"]["cold"]
+assert abs(c["error_edge_shape_power"] - 3) < 1e-6 and abs(c["error_edge"] - 0.2) < 1e-3, c
+low, high = c["error_edge_interval"]
+assert low < 0.2 < high and high - low > 1.5 * (fixed["walls"]["cold"]["error_edge_interval"][1]
+                                                - fixed["walls"]["cold"]["error_edge_interval"][0]), c
+assert free["error_model"]["dof"] == fixed["error_model"]["dof"] - 1, free["error_model"]  # m
+PY
 "$knudsen" layer --theory jenkins --e 1 --L-over-d 35 --input "$work/with-se.csv" > "$work/model.txt" || fail "table (change-point) failed"
 grep -q "95% interval" "$work/model.txt" || fail "table lacks the interval column"
 grep -q "error decay length" "$work/model.txt" || fail "table lacks the decay length row"
@@ -106,6 +128,7 @@ expect_error "unknown theory 'both2'" --theory both2 --e 1 --L-over-d 35 --input
 expect_error "must be in (0, 1]" --e 2 --L-over-d 35 --input "$sample"
 expect_error "--threshold must be positive" --e 1 --L-over-d 35 --input "$sample" --threshold -1
 expect_error "belong to --edge-method threshold" --e 1 --L-over-d 35 --input "$sample" --edge-method change-point --threshold 3
+expect_error "--onset-power-max must lie in [--onset-power (3), 10], got 2" --e 1 --L-over-d 35 --input "$sample" --onset-power 3 --onset-power-max 2
 expect_error "--edge-method must be change-point or threshold, got 'eyeball'" --e 1 --L-over-d 35 --input "$sample" --edge-method eyeball
 printf 'x,nu,T,q\n1,0.1,1,1\n2,0.1,1.1,1\n3,0.1,1.2,1\n' > "$work/units.csv"
 expect_error "must lie in [0, 1]" --e 1 --L-over-d 35 --input "$work/units.csv"

@@ -38,10 +38,11 @@ struct Planted {
   Shape shape = Shape::onset;
   double edge_or_decay;  // ℓ or δ
   double at_nearest;     // A or B, percentage points
+  double power = 2.0;    // of the onset
   double at(double s) const {
     if (shape == Shape::exponential) return at_nearest * std::exp(-(s - 0.05) / edge_or_decay);
     const double l = edge_or_decay;
-    return s >= l ? 0.0 : at_nearest * std::pow((l - s) / (l - 0.05), 2);
+    return s >= l ? 0.0 : at_nearest * std::pow((l - s) / (l - 0.05), power);
   }
 };
 
@@ -343,4 +344,27 @@ TEST_CASE("change point, measured over 1000 profiles" * doctest::skip()) {
   quiet.nu_relative_se /= 1000;
   MESSAGE("Fig. 2-like layers, the noise of q and nu divided by 1000");
   run(quiet, fig2_layers(), 1000, 16);
+}
+
+// Not run by ctest (skipped): a steeper true onset (m = 3, the edges where the m = 3 fit puts them
+// on the mean of two Fig. 2 seeds, docs/knudsen-layer.md) analysed with the default m = 2 and with
+// m = 3: how far the shape's convention moves the edge. Run:
+// build/tests/test_compare -tc="*steeper onset*" --no-skip
+TEST_CASE("change point, a steeper onset than the model's, over 1000 profiles" * doctest::skip()) {
+  Scenario steeper = fig2_layers();
+  steeper.cold = Planted{Planted::Shape::onset, 0.274, 24.0, 3.0};
+  steeper.hot = Planted{Planted::Shape::onset, 0.312, 32.0, 3.0};
+  MESSAGE("Fig. 2-like layers with an m = 3 onset, fitted with m = 2");
+  run(fig2(), steeper, 1000, 17);
+  LayerSettings right_shape;
+  right_shape.error_model.min_power = right_shape.error_model.max_power = 3.0;
+  MESSAGE("the same, fitted with m = 3");
+  run(fig2(), steeper, 1000, 17, right_shape);
+  LayerSettings free_shape;
+  free_shape.error_model.min_power = 2.0;
+  free_shape.error_model.max_power = 6.0;
+  MESSAGE("the same, m free in [2, 6] (200 profiles: a free shape costs ~80 times the fit's CPU)");
+  run(fig2(), steeper, 200, 17, free_shape);
+  MESSAGE("the m = 2 onset (Fig. 2-like layers), m free in [2, 6] (200 profiles)");
+  run(fig2(), fig2_layers(), 200, 11, free_shape);
 }

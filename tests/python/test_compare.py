@@ -115,7 +115,8 @@ def test_layer_reads_e_and_L_over_d_from_a_knudsen_md_profile(tmp):
     # the detector's keywords are the command's options
     for options, keywords in ((("--edge-method", "threshold", "--threshold", "3"),
                                dict(edge_method="threshold", threshold=3)),
-                              (("--onset-power", "3"), dict(onset_power=3))):
+                              (("--onset-power", "3"), dict(onset_power=3)),
+                              (("--onset-power-max", "4"), dict(onset_power_max=4))):
         expected = json.loads(cli("layer", "--input", tmp / "tiny.csv", "--json", *options)[1])
         assert knudsen.layer(tmp / "tiny.csv", **keywords) == expected
     with pytest.raises(ValueError, match="belong to --edge-method threshold"):

@@ -21,12 +21,15 @@ void validate(const LayerSettings& settings);
 // The detector's options as every front end takes them: `method` "change-point" or "threshold"
 // (none given: the threshold method when a threshold is given — what --threshold meant before the
 // change-point model became the default — else the change-point one), the threshold method's
-// thresholds, the change-point model's onset power. InputError naming the option for an unknown
-// method, a threshold given with --edge-method change-point, or a power outside [1, 10].
+// thresholds, the change-point model's onset power m (fixed; with `onset_power_max`, free
+// between the onset power, default 2, and that). InputError naming the option for an unknown
+// method, a threshold given with --edge-method change-point, a power outside [1, 10], or a largest
+// power below the onset power.
 LayerSettings layer_settings(const std::optional<std::string>& method,
                              const std::optional<double>& threshold,
                              const std::optional<double>& dTdx_threshold,
-                             const std::optional<double>& onset_power);
+                             const std::optional<double>& onset_power,
+                             const std::optional<double>& onset_power_max = std::nullopt);
 
 // The analysis of `profile` for one closure, or for every closure when `theory` is "both".
 // InputError naming the parameter for e outside (0, 1], L/d ≤ 1, an unknown theory or g0, bad
