@@ -14,6 +14,10 @@
 // them (CLOCK_PROCESS_CPUTIME_ID: what a loaded machine's waits for a core leave out); mesh nodes
 // and Newton iterations a point beside them.
 //
+//   build/bench/bvp_sweep fig8a REPEATS
+//
+// the warm Fig. 8a solves alone.
+//
 //   build/bench/bvp_sweep one-sweep K
 //
 // runs the sweep once, each point from the up to K points before it (0: from scratch, 1:
@@ -113,7 +117,10 @@ int main(int argc, char** argv) {
         keep, counts.nodes / counts.points, counts.newton / counts.points);
     return 0;
   }
-  const int repeats = argc > 1 ? std::atoi(argv[1]) : 7;
+  // `fig8a REPEATS`: the warm solves alone (bench/python_overhead.py runs it between its own
+  // Python calls, so that both see the same load)
+  const bool fig8a_only = argc == 3 && std::strcmp(argv[1], "fig8a") == 0;
+  const int repeats = fig8a_only ? std::atoi(argv[2]) : argc > 1 ? std::atoi(argv[1]) : 7;
 
   for (const char* theory : {"garzo-dufty", "jenkins"}) {
     const auto fig8a = parameters(theory, 0.15, 0.99, 1.0);
@@ -128,6 +135,7 @@ int main(int argc, char** argv) {
     std::printf("warm Fig. 8a solve (%s): %.1f us (CPU %.1f us)\n", theory, 1e6 * median(runs.wall),
                 1e6 * median(runs.cpu));
   }
+  if (fig8a_only) return 0;
 
   std::vector<double> e_values;
   for (int k = 0; k < 100; ++k) e_values.push_back(0.9 + 0.1 * k / 99);

@@ -34,9 +34,9 @@ median = statistics.median
 
 
 def warm_cpp():
-    """{theory: (wall, CPU)} seconds of bench/bvp_sweep's warm Fig. 8a solve."""
-    out = subprocess.run([f"{args.build}/bench/bvp_sweep", "3"], capture_output=True, text=True,
-                         check=True).stdout
+    """{theory: (wall, CPU)} seconds of bench/bvp_sweep's warm Fig. 8a solve (one run of 200)."""
+    out = subprocess.run([f"{args.build}/bench/bvp_sweep", "fig8a", "1"], capture_output=True,
+                         text=True, check=True).stdout
     return {m.group(1): (float(m.group(2)) * 1e-6, float(m.group(3)) * 1e-6)
             for m in re.finditer(r"warm Fig. 8a solve \((\S+)\): ([0-9.]+) us \(CPU ([0-9.]+) us\)",
                                  out)}
@@ -65,25 +65,36 @@ def medians(pairs):
 
 
 print("## Fig. 8a (tol 1e-6, order 6): the Python call against the C++ solve")
-cpp = warm_cpp()
-for theory in ("garzo-dufty", "jenkins"):
-    case = dict(theory=theory, nu_bar=0.15, e=0.99, ratio=1, L_over_d=35)
+print("(each repeat: 200 solves in C++, bench/bvp_sweep fig8a 1, then 200 Python calls, so that")
+print(" both see the same load; the ratio is the median of the repeats' ratios)")
+theories = ("garzo-dufty", "jenkins")
+cases = {t: dict(theory=t, nu_bar=0.15, e=0.99, ratio=1, L_over_d=35) for t in theories}
+for case in cases.values():
     knudsen.solve_bvp(**case)  # warm-up
-    calls, inside = [], []
-    for _ in range(args.repeats):
+calls = {t: [] for t in theories}
+inside = {t: [] for t in theories}
+cpp_runs = {t: [] for t in theories}
+for _ in range(args.repeats):
+    cpp_now = warm_cpp()
+    for theory in theories:
         solves, seconds = 200, 0.0
         watch = Watch()
         for _ in range(solves):
-            seconds += knudsen.solve_bvp(**case).seconds
+            seconds += knudsen.solve_bvp(**cases[theory]).seconds
         wall, cpu = watch.read()
-        calls.append((wall / solves, cpu / solves))
-        inside.append(seconds / solves)
-    call, solve = medians(calls), median(inside)
-    c = cpp[theory]
+        calls[theory].append((wall / solves, cpu / solves))
+        inside[theory].append(seconds / solves)
+        cpp_runs[theory].append(cpp_now[theory])
+cpp = {}
+for theory in theories:
+    call, solve, c = medians(calls[theory]), median(inside[theory]), medians(cpp_runs[theory])
+    cpp[theory] = c
+    wall_ratio = median(p[0] / q[0] for p, q in zip(calls[theory], cpp_runs[theory]))
+    cpu_ratio = median(p[1] / q[1] for p, q in zip(calls[theory], cpp_runs[theory]))
     print(f"{theory}: knudsen.solve_bvp {us(call)} a call; the solve inside it (wall) "
           f"{1e6 * solve:.1f} us: {100 * (call[0] - solve) / solve:+.1f}%; C++ loop "
-          f"(bench/bvp_sweep) {us(c)}: {100 * (call[0] - c[0]) / c[0]:+.1f}% wall, "
-          f"{100 * (call[1] - c[1]) / c[1]:+.1f}% CPU")
+          f"(bench/bvp_sweep) {us(c)}: {100 * (wall_ratio - 1):+.1f}% wall, "
+          f"{100 * (cpu_ratio - 1):+.1f}% CPU")
 
 print("\n## The sweep e = 0.9:1.0:100 (nu_bar 0.05, T_H/T_C 2, L/d 35, Garzo-Dufty), per point")
 values = [0.9 + (1.0 - 0.9) * k / 99 for k in range(100)]  # the CLI's points
