@@ -481,11 +481,11 @@ def layer_cost_lines(accuracy_dir):
     L = ["### 3b. What a Knudsen-layer edge costs", "", "![layer edge cost](accuracy/layer-cost.png)", ""]
     L.append("From `/usr/bin/python3 bench/layer_cost.py --build build --runs out/calibration` "
              "(accuracy/layer-cost.json): the stretches of section 3a's runs through `knudsen layer "
-             "--theory jenkins` (the change-point detector), also with 2, 3 or 5 adjacent strips "
-             "merged (15, 10, 6 strips of the same collisions). MD time = pair collisions of the "
+             "--theory jenkins` (the change-point detector), also with 2 or 3 adjacent strips "
+             "merged (15 and 10 strips of the same collisions; finer strips would need new runs). MD time = pair collisions of the "
              "stretch / the engine's speed measured on this machine for the scene "
-             + ", ".join(f"({k}: {v['speed'] / 1e6:.2f} M pair collisions/s, N = {v['N']:,})"
-                         for k, v in c["figures"].items())
+             + ", ".join(f"({k}: {v['speed'] / 1e6:.2f} M pair collisions/s, N = {v['N']:,}; "
+                         f"{v.get('speed_source', 'measured')})" for k, v in c["figures"].items())
              + "; every row is a set of runs of that length, nothing extrapolated. "
              "*reported sd*: the median of the detector's 1-sd edge uncertainties (where its interval "
              "is closed); *scatter*: the standard deviation of the detected edges over the runs.")
@@ -527,6 +527,12 @@ def report(results, path, quick):
              "reported standard errors, which section 3 tests against the scatter of independent "
              "seeds (T's are too small on short runs, q's too large).")
     L.append("")
+    if m.get("estimator") != "model":
+        L.append("*The fits below are of runs measured with the previous standard-error estimator "
+                 "(section 3c): its q errors were too large by about 1.5–2.6×, so the q rows "
+                 "overstate the time a q target needs by about that factor squared; section 3a "
+                 "calibrates the current estimator.*")
+        L.append("")
     L.append("| goal | ν̄ = 0.05 | ν̄ = 0.15 |")
     L.append("|---|---|---|")
 

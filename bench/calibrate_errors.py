@@ -11,8 +11,9 @@ blocks (and SHORT_SEEDS short ones: 5,000 + 8,000 in 4,096 blocks), and cuts fro
 the runs of 2,000, 4,000, ..., 32,000 collisions per particle that it holds: its first stretch
 of each length is exactly a run of that length (same equilibration; 1,024 blocks of the same
 collision counts, knudsen md's default), the later stretches are runs of that length started
-later (bench/md_error_calibration computes the engine's own results on each). Stretches that
-are not exactly a default run (fewer than 1,024 blocks in them) are left out.
+later (bench/md_error_calibration computes the engine's own results on each). Stretches whose
+errors are not those of a default run (fewer than 1,024 blocks, each longer than the model's
+finest scale of 16 collisions per particle) are left out.
 
 For each scene, length and quantity it reports the ratio of the reported standard error to the
 actual scatter, r = sqrt(mean reported se^2 / variance over runs), pooled over the interior
@@ -41,6 +42,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LENGTHS = [2000, 4000, 8000, 16000, 32000]
 DEFAULT_BLOCKS = 1024  # knudsen md's [measure] blocks
+FINEST_SCALE = 16.0    # collisions per particle: the finest scale of md's errors' model (results.cpp)
 PROFILE = ["nu", "T", "q", "q_kin", "q_coll", "gamma"]
 GLOBAL = ["T_mean", "Z", "pressure", "collision_rate", "heat_flux_wall_low", "heat_flux_wall_high",
           "dissipation_rate"]
@@ -87,17 +89,21 @@ def run_seeds(args):
 
 
 def stretches(args, figure):
-    """Every stretch of every run of `figure` in the run directories that is exactly a run of its
-    length as knudsen md makes it by default (1,024 blocks); a stretch of a run with fewer
-    blocks in it (an earlier run with 2,048 blocks over 32,000 collisions per particle holds
-    16,000 and 32,000 exactly, shorter ones with fewer blocks) is left out."""
+    """Every stretch of every run of `figure` in the run directories whose standard errors are
+    those of a default run of its length: exactly 1,024 blocks, or blocks no longer than the
+    finest scale the errors' model uses (16 collisions per particle, md/src/results.cpp) — the
+    model then sees the same scales (16 collisions per particle and up) built from the same sums,
+    and only the jackknife's linearisation of ratios differs, by far less than the errors' own
+    sampling error. (An earlier run of 32,000 with 2,048 blocks, 15.6 collisions per particle
+    each, thus serves at every length.)"""
     binary = os.path.join(args.build, "bench", "md_error_calibration")
     files = sorted(os.path.join(d, f) for d in args.more_runs + [args.runs] if os.path.isdir(d)
                    for f in os.listdir(d) if f.startswith(figure + "-seed") and f.endswith(".h5"))
     out = subprocess.run([binary, ",".join(str(L) for L in LENGTHS)] + files,
                          stdout=subprocess.PIPE, text=True, check=True).stdout
     rows = [json.loads(line) for line in out.splitlines()]
-    return [r for r in rows if r["blocks"] == DEFAULT_BLOCKS]
+    return [r for r in rows
+            if r["blocks"] == DEFAULT_BLOCKS or r["length"] / r["blocks"] <= FINEST_SCALE * (1 + 1e-9)]
 
 
 def ratio(values, errors, groups, rng=None):

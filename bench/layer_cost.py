@@ -7,7 +7,7 @@ the strips-against-noise trade-off.
 Reads the long runs of bench/calibrate_errors.py (each scene 8 seeds x 32,000 collisions per
 particle after equilibration, 30 strips) and cuts from them runs of 2,000 ... 32,000 collisions
 per particle (bench/md_error_calibration: the engine's own results on each stretch), also with
-each 2, 3 or 5 adjacent strips merged (15, 10, 6 strips: the same collisions measured on coarser
+each 2 or 3 adjacent strips merged (15, 10 strips: the same collisions measured on coarser
 strips, every strip sum being additive). Each stretch's profile goes through `knudsen layer
 --json --theory jenkins` (the default change-point detector). Per scene, wall, strips and
 length it reports:
@@ -34,8 +34,8 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LENGTHS = [2000, 4000, 8000, 16000, 32000]
-MERGES = [1, 2, 3, 5]  # 30, 15, 10, 6 strips
-MAX_STRETCHES = 8      # per seed and length
+MERGES = [1, 2, 3]  # 30, 15, 10 strips
+MAX_STRETCHES = 4   # per seed and length
 
 
 def stretch_profiles(args, figure, merge, csv_dir):
@@ -119,6 +119,8 @@ def main():
     parser.add_argument("--runs", default=os.path.join(ROOT, "out", "calibration"))
     parser.add_argument("--figures", nargs="+", default=["fig2", "fig5"])
     parser.add_argument("--speed", type=float, help="pair collisions per second (else measured)")
+    parser.add_argument("--speed-source", default="measured here: knudsen md on the scene, median of 3",
+                        help="where --speed comes from, for the report")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--output", default=os.path.join(ROOT, "docs", "accuracy", "layer-cost.json"))
     args = parser.parse_args()
@@ -132,7 +134,9 @@ def main():
         table = analyse(args, figure, speed)
         for row in table:
             row["md_seconds"] = row["length"] * N / 2 / speed
-        result["figures"][figure] = dict(speed=speed, N=N, table=table)
+        result["figures"][figure] = dict(speed=speed, N=N, table=table,
+                                         speed_source=args.speed_source if args.speed else
+                                         "measured here: knudsen md on the scene, median of 3")
     os.makedirs(os.path.dirname(args.output), exist_ok=True)
     with open(args.output + ".tmp", "w") as f:
         json.dump(result, f, indent=1)
