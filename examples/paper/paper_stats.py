@@ -66,8 +66,11 @@ def uniformity(values, se):
     chi2 = float(np.sum(z**2))
     dof = len(v) - 1
     k = int(np.argmax(np.abs(z)))
+    # the chance that the largest of n independent |z| is at least this large (Sidak)
+    tail = 2 * stats.norm.sf(abs(z[k]))
     return dict(mean=mean, mean_se=float(np.sum(w) ** -0.5), chi2=chi2, dof=dof,
                 p_value=float(stats.chi2.sf(chi2, dof)), max_deviation_in_se=float(z[k]),
+                max_p_value=float(-np.expm1(len(v) * np.log1p(-tail))),
                 max_index=int(np.flatnonzero(ok)[k]), points=len(v))
 
 

@@ -207,6 +207,7 @@ def derived_stats(work):
                first_x=min(x), last_x=max(x), strip_width=(x[1] - x[0]) if len(x) > 1 else None)
     if "q" in profiles and "q_se" in profiles:
         out["q_uniform"] = paper_stats.uniformity(profiles["q"], profiles["q_se"])
+        out["q_uniform"]["max_x"] = x[out["q_uniform"]["max_index"]]
     if "T_se" in profiles:
         out["slope_minimum"] = [paper_stats.slope_minimum(x, profiles["T"], profiles["T_se"],
                                                           low, high, degree)
@@ -420,7 +421,9 @@ def method_section(result):
         "7. *q is uniform at e = 1* (Figs. 2–4): energy conservation demands it exactly, so this "
         "tests the measured q and its standard errors: χ² of the strips' deviations from their "
         "weighted mean, n − 1 degrees of freedom; uniform when p ≥ 0.01 (strips taken as "
-        "independent). The largest deviation is given in standard errors.",
+        "independent). Beside it, not part of the rule: the largest deviation in standard errors "
+        "and the chance of one so large among the n strips (one strip off, e.g. next to a wall, "
+        "which the χ² over all strips dilutes).",
         "8. *Fig. 5d: the error rises abruptly near x/L ≈ 0.2* (the cold wall): present when the "
         "detector finds a cold-wall layer (p < 0.01) whose 95% interval contains 0.2; elsewhere "
         "when it finds one whose interval excludes 0.2; absent when p ≥ 0.01. The evidence beside "
@@ -637,8 +640,11 @@ def _uniform_row(name, record, note):
     verdict = "agrees" if u["p_value"] >= 0.01 else "differs"
     return (f"| {name} | 7 | q_x is uniform (e = 1) | weighted mean {u['mean']:.2f} ± {u['mean_se']:.2f}; "
             f"χ² = {u['chi2']:.1f} for {u['dof']} (χ²/dof = {u['chi2'] / u['dof']:.2f}, p = "
-            f"{u['p_value']:.2g}); largest deviation {u['max_deviation_in_se']:+.1f} standard errors "
-            f"{note(verdict, f'{name} q uniform')} |")
+            f"{u['p_value']:.2g}); largest deviation {u['max_deviation_in_se']:+.1f} standard errors"
+            + (f" at x/L = {u['max_x']:.3f}" if u.get("max_x") is not None else "")
+            + (f" (the chance of one so large among {u['points']} points: {u['max_p_value']:.2g})"
+               if u.get("max_p_value") is not None else "")
+            + f" {note(verdict, f'{name} q uniform')} |")
 
 
 def _fig5d_row(record, note):

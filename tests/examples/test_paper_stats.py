@@ -40,10 +40,16 @@ def test_uniformity_rejects_at_its_stated_rate_and_finds_a_trend():
     x = np.linspace(0.05, 0.95, 28)
     se = 1.0 + x  # unequal errors: the weighted mean matters
     draws = 2000
-    rejected = sum(paper_stats.uniformity(-950 + se * rng.standard_normal(28), se)["p_value"] < 0.01
-                   for _ in range(draws))
+    results = [paper_stats.uniformity(-950 + se * rng.standard_normal(28), se) for _ in range(draws)]
     # 1% expected: 20 of 2000, binomial sd 4.5; 5 sd either side
+    rejected = sum(u["p_value"] < 0.01 for u in results)
     assert 0 < rejected < 43, rejected
+    outlier = sum(u["max_p_value"] < 0.01 for u in results)  # the largest |z| of 28: also 1%
+    assert 0 < outlier < 43, outlier
+    spike = np.zeros(28)
+    spike[3] = 5 * se[3]  # one point 5 sd off: p for the largest of 28 is about 1.6e-5
+    u = paper_stats.uniformity(spike, se)
+    assert u["max_index"] == 3 and u["max_p_value"] < 1e-4, u
     u = paper_stats.uniformity(np.full(28, 3.0), se)
     assert abs(u["mean"] - 3.0) < 1e-12 and u["chi2"] < 1e-20 and u["dof"] == 27
     assert abs(u["mean_se"] - np.sum(1 / se**2) ** -0.5) < 1e-12
