@@ -193,14 +193,32 @@ def run_figure(name, args, mode_dir, docs_dir):
                   paper_equilibrate=paper_equilibrate, paper_collect=paper_collect,
                   md_seconds=md_seconds, seconds=time.time() - started, md=md, layer=layer,
                   thresholds=thresholds, compare=summary)
-    record["stats"] = derived_stats(work)
+    record["stats"] = derived_stats(work, knudsen)
     return record
 
 
-def derived_stats(work):
+# The change-point edge is where a departure of onset power m begins, so it is a convention of m
+# (docs/knudsen-layer.md): the report shows it at m = 3 and with m free in [2, 4] beside m = 2.
+SHAPES = (("m = 3", ["--onset-power", "3"]), ("m free in [2, 4]", ["--onset-power-max", "4"]))
+
+
+def shape_edges(knudsen, profiles):
+    """{label: Jenkins's `knudsen layer --json` report} for each onset shape of SHAPES."""
+    out = {}
+    for label, options in SHAPES:
+        result = subprocess.run([knudsen, "layer", "--input", profiles, "--theory", "jenkins",
+                                 "--json"] + options, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        if result.returncode == 0:
+            out[label] = json.loads(result.stdout)
+    return out
+
+
+def derived_stats(work, knudsen=None):
     """What the report derives from a figure's run directory besides knudsen's own JSON: the
-    scatter check of the seeds, q's uniformity, the local minimum of dT/dx, and the heat-flux
-    error profile near the cold wall (from compare's report/profiles.csv)."""
+    scatter check of the seeds, q's uniformity, the local minimum of dT/dx, the heat-flux error
+    profile near the cold wall (from compare's report/profiles.csv) and, given a knudsen, the
+    edges at the other onset shapes."""
     profiles = paper_stats.read_csv(os.path.join(work, "profiles.csv"))
     x = profiles["x"]
     out = dict(scatter=paper_stats.scatter_check(os.path.join(work, "profiles.csv")),
@@ -220,6 +238,8 @@ def derived_stats(work):
                   for xi, e, s in zip(t["x"], t[f"q_error_percent_{key}"], t[f"q_error_se_{key}"])
                   if 0.1 - 1e-9 <= xi <= 0.3 + 1e-9]
             for key, _ in THEORIES if f"q_error_percent_{key}" in t}
+    if knudsen and os.access(knudsen, os.X_OK):
+        out["shapes"] = shape_edges(knudsen, os.path.join(work, "profiles.csv"))
     return out
 
 
@@ -740,7 +760,7 @@ def _evidence_sections(figures):
 def sensitivity_section(result):
     """Per figure and wall: the change-point edge with its 95% interval beside the threshold
     detector's at τ = 2, 3, 5 (Jenkins)."""
-    lines = []
+    lines, free_verdicts = [], []
     for r in result["figures"]:
         th = r.get("thresholds")
         if not th:
@@ -748,12 +768,26 @@ def sensitivity_section(result):
         if not lines:
             lines = ["### How firm each edge is: the detector's sensitivity", "",
                      "Heat-flux error edge from the wall in L (λ_wall), Jenkins: the change-point "
-                     "model (default) ± sd [95% interval], and the threshold detector at τ = 2, 3, 5 "
-                     "percentage points ± its sd. A firm edge moves little between the columns.", "",
-                     "| figure | wall | change-point | τ = 2 | τ = 3 | τ = 5 |", "|---|---|---|---|---|---|"]
+                     "model (the default, onset power m = 2) ± sd [95% interval]; the same model "
+                     "with m = 3 and with m free in [2, 4] (profiled: its interval holds the shape's "
+                     "uncertainty too, and the data bound the edge mainly from below); and the "
+                     "threshold detector at τ = 2, 3, 5 percentage points ± its sd. The change-point "
+                     "edge is where a departure of power m begins, so it is a convention of m "
+                     "(docs/knudsen-layer.md); the error's decay length (each figure's table) does "
+                     "not depend on m. A firm edge moves little between the columns.", "",
+                     "| figure | wall | change-point, m = 2 | " + " | ".join(l for l, _ in SHAPES)
+                     + " | τ = 2 | τ = 3 | τ = 5 |", "|---|---|---|" + "---|" * len(SHAPES) + "---|---|---|"]
+        shapes = (r.get("stats") or {}).get("shapes") or {}
         for wall in ("cold", "hot"):
             w = theories_of(r["layer"])["jenkins"]["walls"][wall]
             cells = [edge_text(edge_of(w)) if edge_of(w) else no_edge_reason(w)]
+            for label, _ in SHAPES:
+                sw = theories_of(shapes[label])["jenkins"]["walls"][wall] if label in shapes else None
+                cells.append("—" if sw is None else
+                             edge_text(edge_of(sw)) + (f", m = {sw['error_edge_shape_power']:g}"
+                                                       if edge_of(sw) and sw.get("error_edge_shape_power")
+                                                       and "free" in label else "")
+                             if edge_of(sw) else no_edge_reason(sw))
             for tau in THRESHOLDS:
                 t = th.get(str(tau))
                 if t is None:
@@ -764,6 +798,16 @@ def sensitivity_section(result):
                 cells.append(f"{e['edge']:.3f} ± {fmt(e['sd'])} ({e['edge_l']:.2f} λ)" if e
                              else no_edge_reason(tw, with_p=False))
             lines.append(f"| {r['name']} | {wall} | " + " | ".join(cells) + " |")
+            free = SHAPES[-1][0]
+            if free in shapes and r["name"] != "fig8c":
+                sw = theories_of(shapes[free])["jenkins"]["walls"][wall]
+                verdict, e = _edge_verdict(edge_of(sw))
+                free_verdicts.append(f"{r['name']} {wall} {verdict}"
+                                     + (f" ({_lambda_cell(e)})" if e else ""))
+    if free_verdicts:
+        lines += ["", "Rule 1 applied to the free-shape edges instead (not the stated rule, which uses "
+                  "the default m = 2; shown because the edge is a convention of m): "
+                  + "; ".join(free_verdicts) + "."]
     return lines + [""] if lines else []
 
 
@@ -1109,7 +1153,7 @@ def refresh_results(args):
         for record in results["figures"]:
             work = os.path.join(args.out, mode, record["name"])
             if os.path.exists(os.path.join(work, "profiles.csv")):
-                record["stats"] = derived_stats(work)
+                record["stats"] = derived_stats(work, args.knudsen)
         with open(path + ".tmp", "w") as f:
             json.dump(results, f, indent=1)
         os.replace(path + ".tmp", path)

@@ -63,6 +63,15 @@ numbers=$(grep -n "^## Against the paper" "$work/docs/paper-reproduction.md" | c
 grep -q "^| fig7 | 2 | 28 | " "$work/docs/paper-reproduction.md" || fail "report lacks fig7's scatter-check row"
 [ "$(grep -c "^| fig7 | \(cold\|hot\) | " "$work/docs/paper-reproduction.md")" = 2 ] \
   || fail "report lacks fig7's detector-sensitivity rows"
+grep -q "^| figure | wall | change-point, m = 2 | m = 3 | m free in \[2, 4\] | τ = 2 | τ = 3 | τ = 5 |" \
+  "$work/docs/paper-reproduction.md" || fail "the sensitivity table lacks the onset-shape columns"
+"$py" - "$work/docs/paper/default/results.json" <<'PY' || fail "the onset-shape edges are not in results.json"
+import json, sys
+(fig,) = json.load(open(sys.argv[1]))["figures"]
+shapes = fig["stats"]["shapes"]
+assert set(shapes) == {"m = 3", "m free in [2, 4]"}, set(shapes)
+assert shapes["m = 3"]["walls"]["cold"]["error_edge_method"] == "change-point"
+PY
 # --resume keeps a finished figure's MD (same scene, same seeds) and redoes only its analysis
 "$py" "$source_dir/examples/paper/reproduce.py" --knudsen "$knudsen" --figures fig7 \
   --collect 100 --equilibrate 100 --jobs 1 --out "$work/runs" --docs "$work/docs" --resume \
