@@ -1106,14 +1106,21 @@ def write_report(docs):
              ""]
     lines.append("## Run times (measured on this machine)")
     lines.append("")
-    lines.append("| mode | collisions per particle | seeds per figure | wall time | MD jobs at a time |")
+    # MD time from each figure's own run (its summary's wall_seconds), so that a resumed report
+    # (--resume, --report-only) states what the runs took, not how long the rewrite took
+    lines.append("| mode | collisions per particle | seeds per figure | MD wall time (sum over the figures) "
+                 "| MD jobs at a time |")
     lines.append("|---|---|---|---|---|")
     for m in modes:
         r = results[m]
         seeds = sorted({f.get("seeds", 1) for f in r["figures"]})
         launcher = f" × {r['ranks']} ranks" if r.get("ranks", 1) > 1 else ""
+        md_minutes = sum(f.get("md_seconds", 0.0) for f in r["figures"]) / 60
         lines.append(f"| {m} | {r['lengths']} | {', '.join(map(str, seeds))} | "
-                     f"{r['seconds'] / 60:.1f} min | {r['jobs']}{launcher} |")
+                     f"{md_minutes:.1f} min | {r['jobs']}{launcher} |")
+    lines.append("")
+    lines.append("The machine's load during the runs moves these times (the runs say it in their headers); "
+                 "docs/md.md gives the engine's speed on a quiet machine.")
     lines.append("")
     if modes:
         main_result = results["full" if "full" in modes else "default"]
