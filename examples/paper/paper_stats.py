@@ -71,7 +71,16 @@ def uniformity(values, se):
     return dict(mean=mean, mean_se=float(np.sum(w) ** -0.5), chi2=chi2, dof=dof,
                 p_value=float(stats.chi2.sf(chi2, dof)), max_deviation_in_se=float(z[k]),
                 max_p_value=float(-np.expm1(len(v) * np.log1p(-tail))),
-                max_index=int(np.flatnonzero(ok)[k]), points=len(v))
+                max_index=int(np.flatnonzero(ok)[k]), points=len(v),
+                p_value_without_max=(float(stats.chi2.sf(*_chi2_about_mean(np.delete(v, k),
+                                                                            np.delete(s, k))))
+                                     if len(v) > 2 else None))
+
+
+def _chi2_about_mean(v, s):
+    """(chi2 of v about its weighted mean, its degrees of freedom)."""
+    w = 1 / s**2
+    return float(np.sum(w * (v - np.sum(w * v) / np.sum(w)) ** 2)), len(v) - 1
 
 
 def slope_minimum(x, T, T_se, low, high, degree=4, draws=4000, seed=1):

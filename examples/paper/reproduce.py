@@ -866,11 +866,27 @@ def _differences(figures, tally, mode):
         else:
             text += "no fit (" + f.get("failure", "no data") + ")."
         lines.append(text)
-    if any("uniform" in w for w in differs):
-        lines.append("- **q not uniform within its errors** (" + ", ".join(w for w in differs if "uniform" in w)
-                     + "): at e = 1 q must be uniform, so this says q's standard errors are too small "
-                     "(or the strips' errors correlated, which the χ² ignores), not that energy is "
-                     "not conserved; see the scatter check's R for q.")
+    for w in (w for w in differs if "uniform" in w):
+        name = w.split()[0]
+        st = figures.get(name, {}).get("stats") or {}
+        u = st.get("q_uniform") or {}
+        text = (f"- **q not uniform within its errors** ({name}): at e = 1 q must be uniform, so "
+                "this is about the measurement, not energy conservation.")
+        if u.get("max_p_value") is not None and u["max_p_value"] < 0.01:
+            near = (u.get("max_x") is not None and st.get("first_x") is not None
+                    and min(abs(u["max_x"] - st["first_x"]), abs(u["max_x"] - st["last_x"])) < 1e-9)
+            text += (f" One strip dominates: {u['max_deviation_in_se']:+.1f} standard errors at x/L = "
+                     f"{u['max_x']:.3f}" + (", the point nearest a wall" if near else "")
+                     + f" (chance {u['max_p_value']:.2g} among {u['points']}); without it the χ² "
+                     "test gives p = " + ("—" if u.get("p_value_without_max") is None
+                                          else f"{u['p_value_without_max']:.2g}")
+                     + (" — a systematic of q's estimate next to the wall rather than noise."
+                        if near else "."))
+        else:
+            text += (" The deviations are spread over the strips: q's standard errors are too "
+                     "small, or the strips' errors correlated (which the χ² ignores); see the "
+                     "scatter check's R for q.")
+        lines.append(text)
     if any("fig5d" in w for w in differs):
         lines.append("- **Fig. 5d's rise at x/L ≈ 0.2** is not where the detector puts the cold-wall "
                      "layer, or there is none: at the cold wall of this inelastic system q is "

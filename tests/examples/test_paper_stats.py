@@ -50,6 +50,8 @@ def test_uniformity_rejects_at_its_stated_rate_and_finds_a_trend():
     spike[3] = 5 * se[3]  # one point 5 sd off: p for the largest of 28 is about 1.6e-5
     u = paper_stats.uniformity(spike, se)
     assert u["max_index"] == 3 and u["max_p_value"] < 1e-4, u
+    # the chi2 over all 28 dilutes it (chi2 ~ 23.6 for 27): why the row gives both
+    assert u["p_value"] > 0.5 and abs(u["p_value_without_max"] - 1) < 1e-9, u  # the rest is flat
     u = paper_stats.uniformity(np.full(28, 3.0), se)
     assert abs(u["mean"] - 3.0) < 1e-12 and u["chi2"] < 1e-20 and u["dof"] == 27
     assert abs(u["mean_se"] - np.sum(1 / se**2) ** -0.5) < 1e-12
