@@ -832,12 +832,25 @@ def _differences(figures, tally, mode):
                "strips from the wall, so an edge there rests on few points."
                if any(w.startswith("fig8a") for w in away) else ""))
     if missed:
+        thin = []
+        for w in missed:
+            name, wall = w.split()
+            record = figures.get(name, {})
+            first = (record.get("stats") or {}).get("first_x")
+            rule = theories_of(record["layer"])["jenkins"]["walls"][wall].get("rule_2_5") if record else None
+            if first is not None and rule is not None and rule < 1.5 * first:
+                thin.append(f"{w}: 2.5 λ_wall = {rule:.3f} L")
         lines.append(
             f"- **No layer detected** ({', '.join(missed)}): the departure from the plateau is "
             "within the noise of these runs (the test's p is in the table). Near the cold wall of "
             "an inelastic system q is small, so its percentage error is noisy; elsewhere a longer "
             "run or more seeds would be needed"
-            + (" — this is the default mode's shorter run" if mode != "full" else "") + ".")
+            + (" — this is the default mode's shorter run" if mode != "full" else "") + "."
+            + (f" Where the paper's own layer is about as thin as the first reported point "
+               f"({'; '.join(thin)}, the first point 1.5 strips = "
+               f"{figures[thin[0].split()[0]]['stats']['first_x']:.3f} L from the wall; dense "
+               "cold walls), no detector on these strips can see it: there the "
+               "paper's 'different thicknesses' shows as a bound." if thin else ""))
     edges_dTdx = [w for w in differs if w.endswith("dT/dx")]
     if edges_dTdx:
         lines.append("- **dT/dx edges** (" + ", ".join(edges_dTdx) + "): dT/dx changes less sharply "
