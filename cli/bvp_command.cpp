@@ -17,6 +17,7 @@
 #include "knudsen/common/atomic_file.hpp"
 #include "knudsen/common/csv.hpp"
 #include "knudsen/common/error.hpp"
+#include "knudsen/common/range.hpp"
 
 namespace knudsen::cli {
 
@@ -43,15 +44,6 @@ struct Sweep {
   std::vector<double> values;
 };
 
-double parse_number(std::string_view text, std::string_view what) {
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || text.empty()) {
-    throw InputError(fmt::format("--sweep: {} '{}' is not a number", what, text));
-  }
-  return value;
-}
-
 Sweep parse_sweep(const std::string& spec) {
   const auto equals = spec.find('=');
   const auto first_colon = spec.find(':', equals == std::string::npos ? 0 : equals);
@@ -71,18 +63,7 @@ Sweep parse_sweep(const std::string& spec) {
     throw InputError(fmt::format("--sweep: unknown parameter '{}'; valid names: {}", sweep.name,
                                  fmt::join(numeric, ", ")));
   }
-  const std::string_view view(spec);
-  const double from = parse_number(view.substr(equals + 1, first_colon - equals - 1), "FROM");
-  const double to =
-      parse_number(view.substr(first_colon + 1, second_colon - first_colon - 1), "TO");
-  const double count = parse_number(view.substr(second_colon + 1), "COUNT");
-  if (!(count >= 1) || count != std::floor(count) || count > 100000) {
-    throw InputError(fmt::format("--sweep: COUNT must be a whole number from 1 to 100000, got {}",
-                                 view.substr(second_colon + 1)));
-  }
-  const int n = static_cast<int>(count);
-  for (int k = 0; k < n; ++k)
-    sweep.values.push_back(n == 1 ? from : from + (to - from) * k / (n - 1));
+  sweep.values = parse_range(std::string_view(spec).substr(equals + 1), "--sweep");
   return sweep;
 }
 

@@ -20,4 +20,11 @@ struct Command {
 bool register_command(Command command);
 const std::vector<Command>& commands();  // sorted by name
 
+// Runs the subcommand `name` with `arguments` as if given on the command line (a study runs
+// `knudsen compare` on each point this way, so that a point's report is exactly that command's),
+// with what it writes to stdout and stderr returned in `out` and `err`. Its errors propagate as
+// exceptions.
+void run_command(const std::string& name, const std::vector<std::string>& arguments,
+                 std::string& out, std::string& err);
+
 }  // namespace knudsen::cli

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
 
 #include "command.hpp"
 #include "knudsen/common/error.hpp"
@@ -31,6 +34,42 @@ bool register_command(Command command) {
 
 const std::vector<Command>& commands() {
   return registry();
+}
+
+void run_command(const std::string& name, const std::vector<std::string>& arguments,
+                 std::string& out, std::string& err) {
+  const auto command = std::find_if(registry().begin(), registry().end(),
+                                    [&](const Command& c) { return c.name == name; });
+  if (command == registry().end()) throw std::logic_error("no subcommand " + name);
+  CLI::App app{command->description, name};
+  const std::function<void()> action = command->configure(app);
+  std::vector<std::string> reversed(arguments.rbegin(), arguments.rend());  // CLI11's order
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& error) {
+    throw std::logic_error(fmt::format("knudsen {}: {}", name, error.what()));
+  }
+  std::ostringstream captured_out, captured_err;
+  struct Restore {  // the streams restored, and what was captured kept, whatever happens
+    std::streambuf* out_buffer;
+    std::streambuf* err_buffer;
+    std::ostringstream& captured_out;
+    std::ostringstream& captured_err;
+    std::string& out;
+    std::string& err;
+    ~Restore() {
+      std::cout.rdbuf(out_buffer);
+      std::cerr.rdbuf(err_buffer);
+      out = captured_out.str();
+      err = captured_err.str();
+    }
+  } restore{std::cout.rdbuf(captured_out.rdbuf()),
+            std::cerr.rdbuf(captured_err.rdbuf()),
+            captured_out,
+            captured_err,
+            out,
+            err};
+  action();
 }
 
 }  // namespace knudsen::cli

@@ -270,6 +270,7 @@ void run_md(const MdOptions& options) {
     }
     progress.serve(true);
     progress.finish();
+    const auto writing = Clock::now();
     std::vector<DecodedRun> runs;
     for (std::size_t r = 0; r < K; ++r)
       runs.push_back(decode_outcome(plan.replicas[r], outcomes[r]));
@@ -277,6 +278,12 @@ void run_md(const MdOptions& options) {
       write_single(options, plan, runs.front());
     } else {
       write_replicated(options, plan, runs, ranks);
+      std::size_t bytes = 0;
+      for (const auto& outcome : outcomes) bytes += outcome.size();
+      std::cerr << fmt::format(
+          "knudsen md: rank 0 received {:.3g} MB from the replicas, and combined and wrote them "
+          "in {:.2f} s\n",
+          double(bytes) * 1e-6, seconds_since(writing));
     }
   }
   // The files are written: only now may the checkpoints go.

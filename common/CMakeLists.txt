@@ -1,5 +1,5 @@
 # common/: what every layer needs and no physics: user-facing errors, CSV tables, atomic files.
-knudsen_add_library(common SOURCES src/csv.cpp src/atomic_file.cpp src/error.cpp
+knudsen_add_library(common SOURCES src/csv.cpp src/atomic_file.cpp src/error.cpp src/range.cpp
                     PRIVATE_DEPENDS fmt::fmt)
 # knudsen/common/version.hpp, generated from the project's version and installed with the headers.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/knudsen/common/version.hpp

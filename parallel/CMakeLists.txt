@@ -1,7 +1,7 @@
 # parallel/: the processes of a run and the messages between them (communicator.hpp). With MPI
 # (KNUDSEN_MPI, on when CMake finds it) a process started by mpirun or srun joins an MPI world;
 # without a launcher, or without MPI, it is a world of one rank running the same code.
-set(parallel_sources src/world.cpp)
+set(parallel_sources src/world.cpp src/scheduler.cpp)
 if(KNUDSEN_WITH_MPI)
   list(APPEND parallel_sources src/mpi_world.cpp)
 endif()

@@ -10,6 +10,7 @@ endfunction()
 
 knudsen_add_test(test_common SOURCES common/test_csv.cpp common/test_atomic_file.cpp
                  DEPENDS knudsen::common)
+knudsen_add_test(test_parallel SOURCES parallel/test_scheduler.cpp DEPENDS knudsen::parallel)
 knudsen_add_test(test_theory SOURCES theory/test_radial_distribution.cpp theory/test_closures.cpp
                  DEPENDS knudsen::theory)
 knudsen_add_test(test_compare SOURCES compare/test_profile_flux.cpp compare/test_knudsen_layer.cpp
@@ -101,3 +102,6 @@ if(KNUDSEN_PYTHON)
                    ${Python_EXECUTABLE} ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR})
   set_tests_properties(examples_python PROPERTIES TIMEOUT 300)
 endif()
+add_test(NAME cli_study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_study.sh
+                                $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR} ${KNUDSEN_WITH_MPI})
+set_tests_properties(cli_study PROPERTIES TIMEOUT 300)
