@@ -117,9 +117,9 @@ void keep_or_write(const fs::path& path, const std::string& text, const Paths& p
 // What a point's analysis depends on besides its replicas: a rerun with other settings redoes
 // the analyses (and only them).
 std::string analysis_settings(const Study& study) {
-  return fmt::format("analyses {}; theories {}; g0 {}; threshold {}; bvp_tolerance {}",
+  return fmt::format("analyses {}; theories {}; g0 {}; layer options [{}]; bvp_tolerance {}",
                      fmt::join(study.analyses, ", "), fmt::join(study.theories, ", "), study.g0,
-                     study.threshold, study.bvp_tolerance);
+                     fmt::join(study.layer_arguments(), " "), study.bvp_tolerance);
 }
 
 // Only one study command at a time in DIR: the others would run the same tasks.
@@ -301,6 +301,8 @@ json table_row(const Study& study, const StudyPoint& point, const compare::Profi
         row["layer_edge_" + suffix + "_se"] = number_or_null(w, "error_edge_uncertainty");
         row["layer_edge_lambda_" + suffix] = number_or_null(w, "error_edge_lambda");
         row["layer_edge_lambda_" + suffix + "_se"] = nullptr;
+        row["layer_p_" + suffix] = number_or_null(w, "error_edge_p_value");
+        row["layer_decay_lambda_" + suffix] = number_or_null(w, "error_decay_length_lambda");
         if (w["error_edge"].is_number() && w["error_edge_uncertainty"].is_number()) {
           // ℓ/λ_wall at the edge ± its uncertainty: (6/d) ∫ν over the layer, as the report's
           const double d = w["error_edge"], u = w["error_edge_uncertainty"];
@@ -365,12 +367,13 @@ void analyse_point(const Study& study, const Paths& paths, const StudyPoint& poi
   // the analysis commands on the combined profile, as a user would run them
   const std::vector<std::string> all = theory::closure_names();
   const std::string theory = study.theories.size() == all.size() ? "both" : study.theories.front();
-  const std::vector<std::string> common{"--input",     paths.profiles(point).string(),
-                                        "--theory",    theory,
-                                        "--e",         fmt::format("{}", point.scene.restitution),
-                                        "--L-over-d",  fmt::format("{}", point.scene.box.x),
-                                        "--g0",        study.g0,
-                                        "--threshold", fmt::format("{}", study.threshold)};
+  std::vector<std::string> common{"--input",    paths.profiles(point).string(),
+                                  "--theory",   theory,
+                                  "--e",        fmt::format("{}", point.scene.restitution),
+                                  "--L-over-d", fmt::format("{}", point.scene.box.x),
+                                  "--g0",       study.g0};
+  const std::vector<std::string> layer_options = study.layer_arguments();
+  common.insert(common.end(), layer_options.begin(), layer_options.end());
   json layers = json::object(), bvp = json::object(), notes = json::array();
   std::string log;
   if (study.wants("compare") || study.wants("bvp")) {
@@ -464,8 +467,10 @@ void write_tables(const Study& study, const Paths& paths, int ranks) {
       << "# layer_edge_<wall>_<theory>: where the theory's heat-flux error leaves its interior "
          "plateau (knudsen layer), distance from the wall in units of L; layer_edge_lambda_*: the "
          "same in units of lambda_wall = d/(6 nu_wall); dTdx_edge_lambda_<wall>: the dT/dx edge; "
-         "rule_2_5_<wall>: where l/lambda_wall = 2.5, in L; layer_share_<theory>: the share of L "
-         "both layers cover\n"
+         "layer_p_*: the change-point test's p-value against no layer (a layer where p < 0.01); "
+         "layer_decay_lambda_*: the decay length of the departure in lambda_wall (change-point "
+         "method); rule_2_5_<wall>: where l/lambda_wall = 2.5, in L; layer_share_<theory>: the "
+         "share of L both layers cover\n"
       << "# interior_error_percent_<theory>: the interior plateau of 100 (q_theory - q)/q; "
          "bvp_*_<theory>: 100 (BVP - MD)/MD on the reduced domain (knudsen compare); *_se: one "
          "standard deviation; empty: not determined (see study.json)\n";
@@ -492,7 +497,8 @@ void write_tables(const Study& study, const Paths& paths, int ranks) {
   j["analyses"] = study.analyses;
   j["theories"] = study.theories;
   j["g0"] = study.g0;
-  j["threshold_percent"] = study.threshold;
+  j["edge_method"] = study.edge_method ? json(*study.edge_method) : json(nullptr);
+  j["threshold_percent"] = study.threshold ? json(*study.threshold) : json(nullptr);
   j["convention"] = compare::mean_free_path_convention;
   j["axes"] = json::object();
   for (const auto& axis : study.axes) j["axes"][axis.name] = axis.values;
@@ -527,13 +533,14 @@ void draw_figures(const Study& study, const Paths& paths) {
   for (const StudyPoint& p : study.points) {
     if (!fs::exists(paths.report(p) / "summary.json") || fs::exists(paths.report(p) / "bvp.png"))
       continue;
-    std::vector<std::string> arguments{"--input",     paths.profiles(p).string(),
-                                       "--e",         fmt::format("{}", p.scene.restitution),
-                                       "--L-over-d",  fmt::format("{}", p.scene.box.x),
-                                       "--g0",        study.g0,
-                                       "--threshold", fmt::format("{}", study.threshold),
-                                       "--tol",       fmt::format("{}", study.bvp_tolerance),
-                                       "-o",          paths.report(p).string()};
+    std::vector<std::string> arguments{"--input",    paths.profiles(p).string(),
+                                       "--e",        fmt::format("{}", p.scene.restitution),
+                                       "--L-over-d", fmt::format("{}", p.scene.box.x),
+                                       "--g0",       study.g0,
+                                       "--tol",      fmt::format("{}", study.bvp_tolerance),
+                                       "-o",         paths.report(p).string()};
+    const std::vector<std::string> layer_options = study.layer_arguments();
+    arguments.insert(arguments.end(), layer_options.begin(), layer_options.end());
     if (study.theories.size() == 1)
       arguments.insert(arguments.end(), {"--theory", study.theories[0]});
     std::string out, err;

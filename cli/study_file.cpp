@@ -120,6 +120,13 @@ bool Study::wants(const std::string& analysis) const {
   return std::find(analyses.begin(), analyses.end(), analysis) != analyses.end();
 }
 
+std::vector<std::string> Study::layer_arguments() const {
+  std::vector<std::string> arguments;
+  if (edge_method) arguments.insert(arguments.end(), {"--edge-method", *edge_method});
+  if (threshold) arguments.insert(arguments.end(), {"--threshold", fmt::format("{}", *threshold)});
+  return arguments;
+}
+
 Study parse_study(const std::string& text, const std::string& source) {
   toml::table root;
   try {
@@ -136,8 +143,8 @@ Study parse_study(const std::string& text, const std::string& source) {
   if (!table)
     throw InputError(fmt::format("{}: missing table [study] (scene, replicas, analyses)", source));
   check_keys(*table, "study.", source,
-             {"scene", "replicas", "analyses", "theories", "g0", "threshold", "bvp_tolerance",
-              "equilibrate", "collect"});
+             {"scene", "replicas", "analyses", "theories", "g0", "edge_method", "threshold",
+              "bvp_tolerance", "equilibrate", "collect"});
 
   // the base scene, relative to the study file
   const toml::node* scene = table->get("scene");
@@ -191,7 +198,22 @@ Study parse_study(const std::string& text, const std::string& source) {
       lengths.push_back({std::string("run.") + key, *value});
     }
   }
-  study.threshold = positive_number(*table, "threshold", source, study.threshold);
+  if (const toml::node* node = table->get("edge_method")) {
+    const auto name = node->value<std::string>();
+    if (!name || (*name != "change-point" && *name != "threshold")) {
+      throw InputError(
+          fmt::format("{}: change-point or threshold", where(source, *node, "study.edge_method")));
+    }
+    study.edge_method = *name;
+  }
+  if (table->get("threshold")) {
+    study.threshold = positive_number(*table, "threshold", source, 0.0);
+    if (study.edge_method == "change-point") {
+      throw InputError(fmt::format(
+          "{}: belongs to edge_method = \"threshold\"; the change-point method has no threshold",
+          where(source, *table->get("threshold"), "study.threshold")));
+    }
+  }
   study.bvp_tolerance = positive_number(*table, "bvp_tolerance", source, study.bvp_tolerance);
 
   // the axes, in a fixed order

@@ -8,8 +8,11 @@
 //   analyses = ["layer", "compare", "bvp"]   # any of them (default all three)
 //   theories = ["jenkins", "garzo-dufty"]    # default: every closure
 //   g0 = "carnahan-starling"         # radial distribution of the theories (default)
-//   threshold = 5.0                  # heat-flux error departure that marks the layer (knudsen
-//   layer) bvp_tolerance = 1e-6             # the BVP's tolerance (knudsen compare --tol)
+//   edge_method = "change-point"     # the layer-edge detector (knudsen layer --edge-method;
+//                                    # default: that command's, the change-point model)
+//   threshold = 5.0                  # the threshold method's departure of the heat-flux error
+//                                    # that marks the layer (given alone, it selects the method)
+//   bvp_tolerance = 1e-6             # the BVP's tolerance (knudsen compare --tol)
 //   equilibrate = 10000              # collisions per particle, each replica (default: the scene's)
 //   collect = 100000                 # collisions per particle, a point's replicas together
 //                                    # (default: the scene's); each replica collects collect /
@@ -25,6 +28,7 @@
 // unknown key, an empty list, a point whose scene is not valid, each an InputError naming the key
 // (file:line: key).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,12 +61,15 @@ struct Study {
   std::vector<std::string> analyses;
   std::vector<std::string> theories;
   std::string g0 = "carnahan-starling";
-  double threshold = 5.0;
+  std::optional<std::string> edge_method;  // unset: knudsen layer's default
+  std::optional<double> threshold;         // unset: the threshold method's default
   double bvp_tolerance = 1e-6;
   std::vector<StudyAxis> axes;  // in the order of study_axis_names
   std::vector<StudyPoint> points;
 
   bool wants(const std::string& analysis) const;
+  // The detector's options for knudsen layer / compare: --edge-method, --threshold as set.
+  std::vector<std::string> layer_arguments() const;
 };
 
 Study parse_study(const std::string& text, const std::string& source);

@@ -79,7 +79,8 @@ rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")
 assert [r["point"] for r in rows] == ["p000_nu_bar0.05_e0.95", "p001_nu_bar0.05_e1", "p002_nu_bar0.1_e0.95", "p003_nu_bar0.1_e1"]
 for r in rows:
     for key in ("nu_bar", "e", "Kn", "N", "collisions", "wall_seconds", "rule_2_5_cold",
-                "layer_edge_lambda_hot_jenkins", "interior_error_percent_garzo-dufty_se",
+                "layer_edge_lambda_hot_jenkins", "layer_p_cold_jenkins", "layer_decay_lambda_hot_jenkins",
+                "interior_error_percent_garzo-dufty_se",
                 "bvp_T_rms_error_percent_jenkins"):
         assert key in r, key
     # Kn = 1/(6 nu_bar L/d) with the scene's nu_bar (from N) and L/d = 14
@@ -116,6 +117,8 @@ expect_error "bad.toml:7: axes.e: '1:0.9' does not read FROM:TO:COUNT" 's/^e = .
 expect_error "bad.toml:4: study.analyses: unknown study.analyses 'bvpp'" 's/"bvp"\]/"bvpp"]/'
 expect_error "bad.toml:3: study.replicas: a whole number" 's/^replicas = 2/replicas = 0/'
 expect_error "bad.toml:2: study.scene: cannot open scene" 's/base.toml/nothere.toml/'
+expect_error "bad.toml:4: study.edge_method: change-point or threshold" 's/^replicas = 2/replicas = 2\nedge_method = "cp"/'
+expect_error "bad.toml:5: study.threshold: belongs to edge_method = \"threshold\"" 's/^replicas = 2/replicas = 2\nedge_method = "change-point"\nthreshold = 3/'
 expect_error "bad.toml:5: axis: unknown key 'axis'" 's/^\[axes\]/[axis]/'
 # a point's scene other than the one the directory holds: refused, nothing run
 sed 's/^e = .*/e = [0.95, 0.99]/' study.toml > other.toml
