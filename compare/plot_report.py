@@ -247,9 +247,10 @@ def profiles_figure(report, summary, md, theories, walls, title):
     if shown:
         values = np.concatenate([np.where(keep, y, np.nan) for _, y, keep, _ in shown])
         errors = np.concatenate([np.asarray(md.get("q_error_se_" + n, zeros)) for n, *_ in shown])
-        top, bottom = np.nanmax(values + errors), np.nanmin(values - errors)
-        span = max(top - bottom, 1e-9)
-        d.set_ylim(bottom - 0.05 * span, top + 0.2 * span)  # room for the edges along the top
+        if np.isfinite(values + errors).any():  # else every point is masked: matplotlib's limits
+            top, bottom = np.nanmax(values + errors), np.nanmin(values - errors)
+            span = max(top - bottom, 1e-9)
+            d.set_ylim(bottom - 0.05 * span, top + 0.2 * span)  # room for the edges along the top
         for name, y, _, masked_x in shown:
             masked, beyond = masked_points(d, x, y, masked_x, style(name)["color"])
             masked_any |= masked
