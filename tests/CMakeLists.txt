@@ -104,4 +104,4 @@ if(KNUDSEN_PYTHON)
 endif()
 add_test(NAME cli_study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_study.sh
                                 $<TARGET_FILE:knudsen> ${PROJECT_SOURCE_DIR} ${KNUDSEN_WITH_MPI})
-set_tests_properties(cli_study PROPERTIES TIMEOUT 300)
+set_tests_properties(cli_study PROPERTIES TIMEOUT 600)  # ~2.5 min on 2 free cores, 5 at load 10
