@@ -31,20 +31,6 @@ using namespace knudsen::md;
 
 namespace {
 
-GlobalTotals add(GlobalTotals a, const GlobalTotals& b) {
-  a.pair_collisions += b.pair_collisions;
-  a.virial += b.virial;
-  a.kinetic_energy_time += b.kinetic_energy_time;
-  a.x_sum_time += b.x_sum_time;
-  a.energy_lost += b.energy_lost;
-  for (int side = 0; side < 2; ++side) {
-    a.wall_energy[side] += b.wall_energy[side];
-    a.wall_hits[side] += b.wall_hits[side];
-  }
-  a.duration += b.duration;
-  return a;
-}
-
 // blocks [from, from + count) merged into `groups` runs of consecutive blocks
 std::vector<Block> regroup(const std::vector<Block>& blocks, std::size_t from, std::size_t count,
                            std::size_t groups, int strips) {
@@ -56,7 +42,7 @@ std::vector<Block> regroup(const std::vector<Block>& blocks, std::size_t from, s
     merged.start = blocks[a].start;
     merged.end = blocks[b - 1].end;
     for (std::size_t k = a; k < b; ++k) {
-      merged.global = add(merged.global, blocks[k].global);
+      merged.global = merged.global + blocks[k].global;
       for (std::size_t i = 0; i < merged.strips.data.size(); ++i)
         merged.strips.data[i] += blocks[k].strips.data[i];
     }

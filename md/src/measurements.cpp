@@ -19,6 +19,20 @@ long floor_to_long(double x) {
 }
 }  // namespace
 
+GlobalTotals operator+(GlobalTotals a, const GlobalTotals& b) {
+  a.pair_collisions += b.pair_collisions;
+  a.virial += b.virial;
+  a.kinetic_energy_time += b.kinetic_energy_time;
+  a.x_sum_time += b.x_sum_time;
+  a.energy_lost += b.energy_lost;
+  for (int side = 0; side < 2; ++side) {
+    a.wall_energy[side] += b.wall_energy[side];
+    a.wall_hits[side] += b.wall_hits[side];
+  }
+  a.duration += b.duration;
+  return a;
+}
+
 GlobalTotals operator-(const GlobalTotals& a, const GlobalTotals& b) {
   GlobalTotals d;
   d.pair_collisions = a.pair_collisions - b.pair_collisions;

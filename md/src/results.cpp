@@ -15,20 +15,6 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-GlobalTotals operator+(GlobalTotals a, const GlobalTotals& b) {
-  a.pair_collisions += b.pair_collisions;
-  a.virial += b.virial;
-  a.kinetic_energy_time += b.kinetic_energy_time;
-  a.x_sum_time += b.x_sum_time;
-  a.energy_lost += b.energy_lost;
-  for (int side = 0; side < 2; ++side) {
-    a.wall_energy[side] += b.wall_energy[side];
-    a.wall_hits[side] += b.wall_hits[side];
-  }
-  a.duration += b.duration;
-  return a;
-}
-
 // The collection's blocks, their sums, and the sums without one block (the jackknife's
 // leave-one-out samples), from which every estimate and its block series are computed.
 struct BlockSums {

@@ -45,6 +45,7 @@ struct GlobalTotals {
   std::array<double, 2> wall_hits{};
   double duration = 0.0;  // time covered
 };
+GlobalTotals operator+(GlobalTotals a, const GlobalTotals& b);
 GlobalTotals operator-(const GlobalTotals& a, const GlobalTotals& b);
 
 // The strip sums of one block, field-major: field(f)[s].
