@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
 
 #include "knudsen/common/error.hpp"
+#include "knudsen/md/output.hpp"
 
 namespace knudsen::compare {
 
@@ -31,6 +35,64 @@ std::string system_line(const Table& t, std::string* seed) {
     return std::regex_replace(colon == std::string::npos ? c : c.substr(colon), seed_pattern, "");
   }
   return {};
+}
+
+// A run's "independent strips of R (...): nu = 19.7, T = 9.21, ..." line (md/output.hpp), if it
+// has one: R and the value per quantity.
+struct IndependentStrips {
+  double of = 0;
+  std::map<std::string, double> count;
+};
+
+bool is_independent_strips_line(const std::string& line) {
+  return line.rfind(md::independent_strips_prefix, 0) == 0;
+}
+
+std::optional<IndependentStrips> independent_strips(const Table& t) {
+  static const std::regex pattern(R"(^independent strips of (\d+) .*\): (.*)$)");
+  static const std::regex entry(R"((\w+) = ([-+0-9.eE]+))");
+  for (const auto& c : t.comments) {
+    std::smatch match;
+    if (!is_independent_strips_line(c) || !std::regex_match(c, match, pattern)) continue;
+    IndependentStrips out;
+    out.of = std::stod(match[1].str());
+    const std::string entries = match[2].str();
+    for (std::sregex_iterator it(entries.begin(), entries.end(), entry), end; it != end; ++it)
+      out.count[(*it)[1].str()] = std::stod((*it)[2].str());
+    return out;
+  }
+  return std::nullopt;
+}
+
+// The runs' mean of what `name`'s strips are worth together, as a fraction of the strips; none
+// unless every run says.
+std::optional<double> independent_fraction(const std::vector<Table>& runs,
+                                           const std::string& name) {
+  double sum = 0;
+  for (const auto& run : runs) {
+    const auto strips = independent_strips(run);
+    if (!strips || !strips->count.count(name) || !(strips->of > 0)) return std::nullopt;
+    sum += std::clamp(strips->count.at(name) / strips->of, 0.0, 1.0);
+  }
+  return sum / double(runs.size());
+}
+
+// The combined profile's line: each quantity's mean over the runs (they describe one system).
+std::string combined_independent_strips_line(const std::vector<Table>& runs) {
+  const auto first = independent_strips(runs.front());
+  if (!first) return {};
+  std::vector<std::string> parts;
+  for (const auto& [name, value] : first->count) {
+    double sum = 0;
+    for (const auto& run : runs) {
+      const auto strips = independent_strips(run);
+      if (!strips || !strips->count.count(name)) return {};
+      sum += strips->count.at(name);
+    }
+    parts.push_back(fmt::format("{} = {:.3g}", name, sum / double(runs.size())));
+  }
+  return fmt::format("{} {:.0f} (the mean of the runs'; the strips' errors are correlated): {}",
+                     md::independent_strips_prefix, first->of, fmt::join(parts, ", "));
 }
 
 // The check of one quantity recorded in the output's comments (and, when it scales, in the
@@ -62,10 +124,14 @@ double scatter_factor(const std::vector<Table>& runs, const std::string& name,
     return 1.0;
   }
   const double R = check.birge_ratio();
+  const std::string dof =
+      std::abs(check.effective_dof - double(check.dof)) > 0.5
+          ? fmt::format("dof = {}, effective dof = {:.3g}", check.dof, check.effective_dof)
+          : fmt::format("dof = {}", check.dof);
   const std::string stats = fmt::format(
-      "R = {:.3f} +- {:.3f} (chi2 = {:.4g}, dof = {}; significant below R = {:.3f} and above R "
+      "R = {:.3f} +- {:.3f} (chi2 = {:.4g}, {}; significant below R = {:.3f} and above R "
       "= {:.3f}){}",
-      R, check.birge_ratio_uncertainty(), check.chi2, check.dof, check.significant_low_ratio(),
+      R, check.birge_ratio_uncertainty(), check.chi2, dof, check.significant_low_ratio(),
       check.significant_ratio(), left_out);
   if (!check.significant() && !check.significantly_low()) {
     comments.push_back(fmt::format("knudsen combine: {}: {}: {}_se not scaled", name, stats, name));
@@ -75,9 +141,10 @@ double scatter_factor(const std::vector<Table>& runs, const std::string& name,
       fmt::format("knudsen combine: {}: {}: {}_se multiplied by {:.3f}", name, stats, name, R));
   warnings.push_back(fmt::format(
       "{}: the runs scatter {:.2f} times {} than their standard errors say (chi2 = {:.4g} for "
-      "{} degrees of freedom, beyond 2 sigma: the errors are too {}): {}_se multiplied by {:.3f}",
+      "{:.3g} degrees of freedom, beyond 2 sigma: the errors are too {}): {}_se multiplied by "
+      "{:.3f}",
       name, check.significant() ? R : 1 / R, check.significant() ? "more" : "less", check.chi2,
-      check.dof, check.significant() ? "small" : "large", name, R));
+      check.effective_dof, check.significant() ? "small" : "large", name, R));
   return R;
 }
 
@@ -87,40 +154,59 @@ std::string base_name(const std::string& se_name) {
 
 }  // namespace
 
-// Why the weighted mean. Let run r's value in a strip scatter, Gaussian, with variance
-// s_r² = k²σ_r² about the truth (k = 1 when the stated σ_r are right). About the inverse-variance
-// weighted mean x̃, Σ_r (x_r − x̃)²/σ_r² is k² times a χ² with n − 1 degrees of freedom for any
-// unequal σ_r, so E[χ²] = k²(n − 1) exactly and its spread is known. About the plain mean x̄ (the
-// profile's mean), Var(x_r − x̄) = s_r²(1 − 2/n) + Σ_j s_j²/n², so E[χ²] = k²(n − 2 + Σσ² Σσ⁻²/n²),
-// which exceeds k²(n − 1) whenever the σ_r differ (Cauchy–Schwarz) and would read unequal errors
-// as underestimated. So R² = χ²/dof estimates k² without bias, and R scales the plain mean's
-// standard error √(Σσ²)/n to its true k√(Σσ²)/n. The σ_r are taken as exact; their own noise
-// (E[1/σ̂²] = σ⁻²(G − 1)/(G − 3) for a jackknife over G groups: +15% at G = 16) raises E[χ²] by up
-// to that much, towards larger errors.
+// Why a ratio of sums. Let run r's value in strip i scatter about the truth with variance
+// k²σ_ri² (k = 1 when the stated σ are right). About the plain mean x̄_i of the n runs,
+// E[Σ_r (x_ri − x̄_i)²] = k²(n − 1) mean_r σ_ri² exactly, for any unequal σ_ri (runs of one system
+// but of different lengths). So
+//
+//     R² = Σ_i Σ_r (x_ri − x̄_i)² / ((n − 1) Σ_i mean_r σ_ri²)
+//
+// estimates k² (the scale of the errors' variance, pooled over strips as the seed test of
+// docs/accuracy-vs-time.md pools it), and R scales the plain mean's standard error √(Σ_r σ²)/n to
+// its true k√(Σ_r σ²)/n. Recorded as chi2 = dof·R², dof = strips × (n − 1). Why not
+// Σ (x − x̃)²/σ_ri² about the weighted mean, each deviation over its own run's σ: every σ̂ is
+// itself an estimate, and E[1/σ̂²] > 1/σ² — for q on runs of 2,000 collisions per particle its
+// σ̂ scatters by 40–50% from run to run, and E[1/σ̂²]·E[σ̂²] = 3.1–3.9 (Figs. 2, 5, 7, 8c, 8 seeds'
+// 16 stretches each; bench/md_error_calibration --csv), so that χ² reads right errors as 1.7–2
+// times too small and rescaled q in 23–27% of pairs of seeds. The ratio of sums averages the σ̂²
+// before dividing: the same pairs give mean R² = 1.3–2.0 for q (its errors are 10–20% small at
+// that length) and 0.9–1.1 for ν, T and q_coll.
 ScatterCheck check_scatter(const std::vector<Table>& runs, const std::string& name) {
   ScatterCheck check;
   if (runs.empty()) return check;
   const std::size_t rows = runs.front().rows();
+  const double n = double(runs.size());
+  // Σ_i Σ_r (x_ri − x̄_i)², and per strip its expected value t1 = (1 − 1/n) Σ_r σ_r² and half its
+  // variance t2 = tr((AΣ)²) = (1 − 1/n)² Σ_r σ_r⁴ + ((Σ_r σ_r²)² − Σ_r σ_r⁴)/n² (A = I − J/n,
+  // Σ = diag σ_r²): R² = Σ Q / Σ t1 has the spread of (Σ t1)²/Σ t2 independent χ² terms
+  // (Satterthwaite; = dof when every σ is equal, fewer when they differ)
+  double deviations = 0, t1 = 0, t2 = 0;
   for (std::size_t i = 0; i < rows; ++i) {
-    double weights = 0, weighted_sum = 0;
-    for (const auto& run : runs) {
-      const double se = run.column(name + "_se")[i];
-      if (!(se > 0)) {
-        weights = 0;
-        break;
-      }
-      weights += 1 / (se * se);
-      weighted_sum += run.column(name)[i] / (se * se);
-    }
-    if (weights == 0) {
+    const auto usable = [&](const Table& run) { return run.column(name + "_se")[i] > 0; };
+    if (!std::all_of(runs.begin(), runs.end(), usable)) {
       check.left_out.push_back(i);
       continue;
     }
-    const double mean = weighted_sum / weights;
-    for (const auto& run : runs)
-      check.chi2 += std::pow((run.column(name)[i] - mean) / run.column(name + "_se")[i], 2);
+    double mean = 0, sum2 = 0, sum4 = 0;
+    for (const auto& run : runs) {
+      const double se2 = std::pow(run.column(name + "_se")[i], 2);
+      mean += run.column(name)[i] / n;
+      sum2 += se2;
+      sum4 += se2 * se2;
+    }
+    for (const auto& run : runs) deviations += std::pow(run.column(name)[i] - mean, 2);
+    t1 += (1 - 1 / n) * sum2;
+    t2 += std::pow(1 - 1 / n, 2) * sum4 + (sum2 * sum2 - sum4) / (n * n);
     check.dof += runs.size() - 1;
   }
+  if (check.dof == 0) return check;
+  check.chi2 = deviations / t1 * double(check.dof);
+  double effective = t1 * t1 / t2;
+  if (const auto fraction = independent_fraction(runs, name)) {
+    effective *= *fraction;
+    check.strips_correlated = true;
+  }
+  check.effective_dof = std::max(1.0, effective);
   return check;
 }
 
@@ -128,28 +214,28 @@ double ScatterCheck::birge_ratio() const {
   return dof > 0 ? std::sqrt(chi2 / double(dof)) : 0.0;
 }
 
-// χ²/dof has mean 1 and standard deviation √(2/dof) for independent strips; beyond two of these
-// it is exceeded by chance with probability 5.0% at dof = 1, 3.5% at 28, 3.0% at 84 and 2.3% as
-// dof → ∞ (scipy.stats.chi2.sf(dof + 2√(2 dof), dof)). Neighbouring strips of one run are
-// correlated (a slow mode shifts a whole profile), which leaves E[χ²] = dof but widens its
-// spread: the effective dof is smaller, and limits from it would lie farther out. The limits keep
-// the spread of independent strips, the more eager choice: right errors of correlated strips are
-// then rescaled, up or down, more often than 2–5% of the time, by a factor R close to 1.
+// R² has mean 1 and standard deviation √(2/dof_eff) when the errors are right; beyond two of
+// these it is exceeded by chance with probability 5.0% at dof_eff = 1, 3.5% at 28, 3.0% at 84 and
+// 2.3% as dof_eff → ∞ (scipy.stats.chi2.sf(dof + 2√(2 dof), dof), R² taken as χ²/dof with dof_eff
+// degrees of freedom). dof_eff counts the correlation of a run's strips where the runs give it
+// (knudsen md's "independent strips" line): a q profile of two seeds, its strips worth ~1.5
+// independent ones, is then not rescaled on the chance value of one χ²₁ — with dof = 28 it was, in
+// 50–90% of pairs of seeds (Figs. 2, 5, 7, 8c at 2,000 and 8,000 collisions per particle).
 double ScatterCheck::significant_ratio() const {
-  return dof > 0 ? std::sqrt(1 + 2 * std::sqrt(2 / double(dof))) : 0.0;
+  return dof > 0 ? std::sqrt(1 + 2 * std::sqrt(2 / effective_dof)) : 0.0;
 }
 
-// The mirror image: χ²/dof below 1 − 2√(2/dof) happens by chance with probability 0.4% at dof =
-// 28, 1.2% at 84 and 2.3% as dof → ∞ (scipy.stats.chi2.cdf(dof − 2√(2 dof), dof)); for dof < 8
-// the limit is below 0 and never reached.
+// The mirror image: R² below 1 − 2√(2/dof_eff) happens by chance with probability 0.4% at
+// dof_eff = 28, 1.2% at 84 and 2.3% as dof_eff → ∞ (scipy.stats.chi2.cdf(dof − 2√(2 dof), dof));
+// for dof_eff < 8 the limit is below 0 and never reached.
 double ScatterCheck::significant_low_ratio() const {
   if (dof == 0) return 0.0;
-  const double limit = 1 - 2 * std::sqrt(2 / double(dof));
+  const double limit = 1 - 2 * std::sqrt(2 / effective_dof);
   return limit > 0 ? std::sqrt(limit) : 0.0;
 }
 
 double ScatterCheck::birge_ratio_uncertainty() const {
-  return dof > 0 ? birge_ratio() / std::sqrt(2.0 * double(dof)) : 0.0;
+  return dof > 0 ? birge_ratio() / std::sqrt(2.0 * effective_dof) : 0.0;
 }
 
 Table combine_runs(const std::vector<Table>& runs, std::vector<std::string>& warnings) {
@@ -193,17 +279,23 @@ Table combine_runs(const std::vector<Table>& runs, std::vector<std::string>& war
   Table out(std::vector<std::string>{}, "combined");
   std::string sources;
   for (const auto& run : runs) sources += (sources.empty() ? "" : ", ") + run.source();
-  out.comments = first.comments;
+  for (const auto& c : first.comments)
+    if (!is_independent_strips_line(c)) out.comments.push_back(c);
+  if (const std::string line = combined_independent_strips_line(runs); !line.empty())
+    out.comments.push_back(line);
   out.comments.push_back(
       fmt::format("knudsen combine: mean of {} independent runs ({}); *_se the "
                   "standard error of the mean, scaled to the runs' scatter where it differs "
                   "significantly from their errors",
                   runs.size(), sources));
   out.comments.push_back(
-      "knudsen combine: scatter check: chi2 = sum over strips and runs of (x - weighted mean)^2 / "
-      "se^2, dof = strips x (runs - 1); NAME_se is multiplied by R = sqrt(chi2/dof) when "
-      "|chi2/dof - 1| > 2 sqrt(2/dof) (2 sigma): up when the errors are too small, down when "
-      "too large");
+      "knudsen combine: scatter check: R^2 = sum over strips and runs of (x - mean)^2 / "
+      "((runs - 1) x sum over strips of the runs' mean se^2), chi2 = dof R^2, dof = strips x "
+      "(runs - 1); NAME_se is multiplied by R when "
+      "|chi2/dof - 1| > 2 sqrt(2/dof_eff) (2 sigma): up when the errors are too small, down when "
+      "too large; dof_eff: the degrees of freedom of R^2's spread, fewer than dof where the "
+      "runs' errors differ and, where the runs say what their correlated strips are worth "
+      "together (independent strips), times (independent strips)/strips");
   for (std::size_t c = 0; c < first.columns(); ++c) {
     const std::string& name = first.names()[c];
     std::vector<double> values(first.rows(), 0.0);

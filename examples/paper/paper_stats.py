@@ -12,11 +12,14 @@ from scipy import stats
 
 # One line of `knudsen combine`'s (and `knudsen md --replicas`'s) scatter check in a profile
 # header, e.g.
-# "# knudsen combine: q: R = 0.195 +- 0.026 (chi2 = 1.063, dof = 28; significant below R = 0.682
-#  and above R = 1.239): q_se multiplied by 0.195"
+# "# knudsen combine: q: R = 1.001 +- 0.498 (chi2 = 28.08, dof = 28, effective dof = 2.02;
+#  significant below R = 0.000 and above R = 1.728): q_se not scaled"
+# (effective dof: the degrees of freedom of R's spread, fewer than dof when the strips' errors are
+# correlated or the runs' errors differ; absent when it equals dof)
 _SCATTER = re.compile(
     r"^# knudsen combine: (?P<name>\w+): R = (?P<R>[-+0-9.eE]+) \+- (?P<R_se>[-+0-9.eE]+) "
-    r"\(chi2 = (?P<chi2>[-+0-9.eE]+), dof = (?P<dof>\d+); significant below R = "
+    r"\(chi2 = (?P<chi2>[-+0-9.eE]+), dof = (?P<dof>\d+)"
+    r"(?:, effective dof = (?P<dof_eff>[-+0-9.eE]+))?; significant below R = "
     r"(?P<low>[-+0-9.eE]+) and above R = (?P<high>[-+0-9.eE]+)\): \w+ (?P<action>.*)$")
 _RUNS = re.compile(r"^# knudsen combine: mean of (?P<runs>\d+) independent runs")
 
@@ -32,7 +35,7 @@ def read_csv(path):
 
 def scatter_check(path):
     """The scatter check a combined profile's header records: {"runs": K, "quantities": {name:
-    {R, R_se, chi2, dof, low, high, scaled}}}; scaled is True when the standard errors were
+    {R, R_se, chi2, dof, dof_eff, low, high, scaled}}}; scaled is True when the standard errors were
     multiplied by R (the seeds' scatter differs from the errors beyond 2 sigma). Quantities the
     check skipped are absent; runs is None for a profile that was not combined."""
     out = {"runs": None, "quantities": {}}
@@ -48,7 +51,9 @@ def scatter_check(path):
             if m:
                 out["quantities"][m.group("name")] = dict(
                     R=float(m.group("R")), R_se=float(m.group("R_se")), chi2=float(m.group("chi2")),
-                    dof=int(m.group("dof")), low=float(m.group("low")), high=float(m.group("high")),
+                    dof=int(m.group("dof")),
+                    dof_eff=float(m.group("dof_eff") or m.group("dof")),
+                    low=float(m.group("low")), high=float(m.group("high")),
                     scaled=m.group("action").startswith("multiplied"))
     return out
 

@@ -481,15 +481,20 @@ def scatter_section(result):
         for n in names:
             v = q.get(n)
             cells.append("—" if v is None else
-                         f"{v['R']:.2f} ± {v['R_se']:.2f}{' (scaled)' if v['scaled'] else ''}")
+                         f"{v['R']:.2f} ± {v['R_se']:.2f} [{v.get('dof_eff', v['dof']):.3g}]"
+                         f"{' (scaled)' if v['scaled'] else ''}")
         dof = next(iter(q.values()))["dof"]
         rows.append(f"| {r['name']} | {s.get('runs') or r.get('seeds', '—')} | {dof} | " + " | ".join(cells) + " |")
     if not rows:
         return []
     return ["## The seeds' scatter check", "",
             "R = √(χ²/dof): the seeds' scatter over the standard errors they report (1 when the "
-            "errors are right; ± its own sampling sd). *(scaled)*: |R − 1| beyond 2σ, so the "
-            "combined standard errors were multiplied by R. From the combined profile's header.", "",
+            "errors are right; ± its own sampling sd). In brackets the effective degrees of "
+            "freedom of that sd: a run's strips are correlated (a slow mode moves many at once; "
+            "q's nearly all), so they count as fewer than dof = strips × (seeds − 1) — knudsen "
+            "md measures what they are worth together from its blocks. *(scaled)*: |R − 1| "
+            "beyond 2σ, so the combined standard errors were multiplied by R. From the combined "
+            "profile's header.", "",
             "| figure | seeds | dof | " + " | ".join(names) + " |",
             "|---|---|---|" + "---|" * len(names)] + rows + [""]
 

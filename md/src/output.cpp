@@ -36,8 +36,26 @@ std::vector<std::string> profile_comments(const Scene& scene) {
           "(the x = 0 wall's T if it has one, otherwise the initial T)",
           1.0 / scene.box.x, scene.temperature_unit),
       "q = q_kin (eq 4) + q_coll (eqs 5-6, k from particle 1 to 2: (dE2 - dE1) D k_x / (2 V dt)); "
-      "*_se: standard errors of the time averages (modelled from the blocks' jackknife pseudo-values: docs/md.md, Standard errors)",
+      "*_se: standard errors of the time averages (modelled from the blocks' jackknife "
+      "pseudo-values: docs/md.md, Standard errors)",
   };
+}
+
+// "independent strips of 28 (...): nu = 19.7, T = 9.21, q = 1.24, ...": what the reported strips
+// of each profile are worth together (ProfileColumn::independent_strips), which knudsen combine
+// reads to count its scatter check's degrees of freedom.
+std::string independent_strips_line(const StripProfiles& strips, std::size_t reported) {
+  std::vector<std::string> parts;
+  for (const char* name : profile_quantities) {
+    const ProfileColumn* c = strips.find(name);
+    if (c && std::isfinite(c->independent_strips))
+      parts.push_back(fmt::format("{} = {:.3g}", name, c->independent_strips));
+  }
+  if (parts.empty()) return {};
+  return fmt::format(
+      "{} {} (the strips' errors are correlated, a slow mode moving many at once; "
+      "tr(C)^2/tr(C^2) of their correlation C, from 16 groups of blocks): {}",
+      independent_strips_prefix, reported, fmt::join(parts, ", "));
 }
 
 Table profiles_table(const Scene& scene, const RunResults& results) {
@@ -54,6 +72,8 @@ Table profiles_table(const Scene& scene, const RunResults& results) {
     for (std::size_t s : rows) out.push_back(values[s]);
     return out;
   };
+  if (const std::string line = independent_strips_line(strips, rows.size()); !line.empty())
+    table.comments.push_back(line);
   table.add_column("x", pick(strips.x));
   for (const char* name : profile_quantities) {
     if (const ProfileColumn* c = strips.find(name)) table.add_column(name, pick(c->value));

@@ -303,6 +303,10 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
       series.push_back(pseudo_values(B, [&](long without) { return f(without, s); }));
     }
     c.error = errors_of(series, name, block_length, out.warnings);
+    std::vector<std::vector<double>> reported;
+    for (std::size_t s : strips.reported()) reported.push_back(std::move(series[s]));
+    if (const double independent = independent_count(reported); independent >= 1.0)
+      c.independent_strips = independent;
     strips.columns.push_back(std::move(c));
   };
   const double L3 = Lx * Lx * Lx;

@@ -4,7 +4,8 @@
 //                L_over_d, temperature_unit, gravity (along x, T_unit/(m d)), units
 //   /scene       the scene's TOML text          /summary   the summary JSON
 //   /warnings    one string per warning
-//   /profiles/   reported strips: x, nu, nu_se, T, T_se, q, q_se, q_kin, ..., gamma, gamma_se
+//   /profiles/   reported strips: x, nu, nu_se, T, T_se, q, q_se, q_kin, ..., gamma, gamma_se;
+//                their CSV header lines in the string-array attribute /profiles:comments
 //   /strips/     every strip: x, x_low, x_high, wall_adjacent, and each column with its _se
 //   /strips/blocks/  raw per-block sums [block][strip] (centre_time, volume_time, v2_time,
 //                kinetic_flux, collisional_flux, dissipation; engine units d = m = T_unit = 1)
@@ -185,6 +186,7 @@ void write_file(hid_t file, const Scene& scene, const RunResults& r, const Measu
   {
     const Handle profiles = group(file, "profiles");
     write_columns(profiles, strips, strips.reported());
+    string_array_attribute(profiles, "comments", profiles_table(scene, r).comments);
   }
   const Handle all = group(file, "strips");
   std::vector<std::size_t> every(strips.x.size());

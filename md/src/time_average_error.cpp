@@ -7,6 +7,7 @@
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_min.h>
+#include <gsl/gsl_statistics_double.h>
 
 namespace knudsen::md {
 
@@ -277,6 +278,33 @@ TimeAverageErrors time_average_errors(const std::vector<std::vector<double>>& se
 
 double time_average_error(const std::vector<double>& series) {
   return time_average_errors({series}).standard_error.front();
+}
+
+double independent_count(const std::vector<std::vector<double>>& series, std::size_t groups) {
+  const std::size_t count = series.size();
+  if (count < 2 || groups < 3 || series.front().size() < 2 * groups) return double(count);
+  const std::size_t n = series.front().size();
+  std::vector<std::vector<double>> means;  // [series][group], of the series that vary
+  for (const auto& s : series) {
+    std::vector<double> m(groups, 0.0);
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::size_t begin = g * n / groups, end = (g + 1) * n / groups;
+      for (std::size_t b = begin; b < end; ++b) m[g] += s[b];
+      m[g] /= double(end - begin);
+    }
+    if (gsl_stats_variance(m.data(), 1, groups) > 0) means.push_back(std::move(m));
+  }
+  const std::size_t k = means.size();
+  if (k < 2) return double(k);
+  double off_diagonal = 0.0;  // Σ_{i≠j} C_ij², bias-corrected
+  for (std::size_t i = 0; i < k; ++i) {
+    for (std::size_t j = i + 1; j < k; ++j) {
+      const double r = gsl_stats_correlation(means[i].data(), 1, means[j].data(), 1, groups);
+      off_diagonal += 2.0 * (r * r - (1.0 - r * r) * (1.0 - r * r) / double(groups - 1));
+    }
+  }
+  const double independent = double(k) * double(k) / (double(k) + std::max(0.0, off_diagonal));
+  return std::clamp(independent, 1.0, double(k));
 }
 
 }  // namespace knudsen::md

@@ -44,8 +44,8 @@ ratio = statistics.median(c["T_se"][i] / f["T"] / a["T_se"][i] for i in range(le
 assert 0.6 < ratio < 0.82, ratio
 PY
 # a run whose T is moved by 3 of its standard errors everywhere scatters far beyond them
-# (E[chi2] = 28 (1 + 3^2/2) for 28 dof with equal errors, R = 2.3; the limit is R = 1.24): T_se is
-# scaled, with a warning, and nothing else is
+# (E[R^2] = 1 + 3^2/2 with equal errors, R = 2.3; the limit for T's effective dof, ~5-10 of 28
+# here, is R = 1.3-1.4): T_se is scaled, with a warning, and nothing else is
 $py - "$work/run2.csv" "$work/shifted.csv" <<'PY' || fail "cannot write the shifted run"
 import sys
 lines = open(sys.argv[1]).read().splitlines()
@@ -61,8 +61,21 @@ PY
   || fail "combine of the shifted run failed: $(cat "$work/err.txt")"
 grep -q "warning: T: the runs scatter [0-9.]* times more than their standard errors say" "$work/err.txt" \
   || fail "the shifted T was not flagged: $(cat "$work/err.txt")"
-grep -q "^# knudsen combine: T: R = [0-9.]* +- [0-9.]* (chi2 = .*, dof = 28; .*): T_se multiplied by" "$work/shifted-both.csv" \
+grep -q "^# knudsen combine: T: R = [0-9.]* +- [0-9.]* (chi2 = .*, dof = 28, effective dof = [0-9.]*; .*): T_se multiplied by" "$work/shifted-both.csv" \
   || fail "the header does not record T's scaling"
+# md says what each profile's correlated strips are worth together (in the CSV and the run file),
+# and the check counts its degrees of freedom with it: q's strips move nearly as one
+grep -q "^# independent strips of 28 (.*): nu = [0-9.]*, T = [0-9.]*, q = [0-9.]*" "$work/run1.csv" \
+  || fail "md's CSV does not say what its strips are worth together"
+grep -q "^# independent strips of 28 (the mean of the runs'" "$work/both.csv" \
+  || fail "the combined profile (of a CSV and a run file) lost the independent strips line"
+$py - "$work/both.csv" <<'PY' || fail "q's effective dof is not below T's and nu's"
+import re, sys
+eff = {m[1]: float(m[2]) for m in (re.match(r"# knudsen combine: (\w+): .*effective dof = ([0-9.e+]+);", l)
+                                   for l in open(sys.argv[1])) if m}
+assert {"nu", "T", "q"} <= set(eff), eff
+assert 1 <= eff["q"] < min(eff["nu"], eff["T"]) and max(eff.values()) <= 28, eff
+PY
 $py - "$work/both.csv" "$work/shifted-both.csv" <<'PY' || fail "the shifted T's _se is not the unshifted one times R"
 import sys
 sys.path.insert(0, sys.argv[1].rsplit("/", 1)[0]); from read import read, factors

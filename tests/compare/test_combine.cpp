@@ -58,8 +58,10 @@ TEST_CASE("combine: mismatched runs are refused, a shared seed is flagged") {
 // Synthetic runs of one profile T(x) = 1 + x (and q(x) = 2): run r states the error
 // σ_ri = 0.01 (1 + r)(1 + 0.5 sin 7x_i) — unequal between runs and strips — and its values scatter,
 // Gaussian, by k_T σ_ri (and k_q σ_ri) about the truth, independently from strip to strip. Then
-// χ²/k² is a χ² with dof = strips × (runs − 1) degrees of freedom: R² = χ²/dof has mean k² and
-// standard deviation k² √(2/dof), so R = k ± k/√(2 dof); the tolerances below are three of these.
+// R² = Σ (x − x̄)²/Σ t1 has mean k² and, to the Satterthwaite approximation, standard deviation
+// k² √(2/dof_eff) with dof_eff = (Σ t1)²/Σ t2 (combine.cpp), so R = k ± k/√(2 dof_eff); the
+// tolerances below are three of these. (The probabilities quoted are from 20,000 draws of the same
+// statistic in numpy.)
 
 namespace {
 std::vector<Table> synthetic_runs(std::size_t runs, std::size_t strips, double k_T, double k_q,
@@ -78,8 +80,8 @@ std::vector<Table> synthetic_runs(std::size_t runs, std::size_t strips, double k
   return out;
 }
 
-double three_sigma_of_R(double k, std::size_t dof) {
-  return 3 * k / std::sqrt(2.0 * double(dof));
+double three_sigma_of_R(double k, double effective_dof) {
+  return 3 * k / std::sqrt(2.0 * effective_dof);
 }
 
 // √(Σ σ²)/n, the combined standard error before any scaling
@@ -108,12 +110,12 @@ bool has_comment(const Table& t, const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("combine: with unequal errors, chi2 about the weighted mean has its exact mean, dof") {
+TEST_CASE("combine: with unequal errors, R^2 has mean 1 and the spread of its effective dof") {
   // 200 independent combinations of 4 runs × 28 strips with right errors (k = 1, dof = 84): the
-  // mean of χ²/dof over them is 1 ± √(2/84)/√200 = 1 ± 0.0109; about the plain mean it would be
-  // (n − 2 + Σσ² Σσ⁻²/n²)/(n − 1) = (2 + 30 × 1.4236/16)/3 = 1.556 here. The limit R² > 1 +
-  // 2√(2/84) is exceeded by chance with probability 0.0304 (scipy.stats.chi2.sf(109.92, 84)): 6.1
-  // ± 2.4 of 200 times (binomial).
+  // errors differ by up to 4× between runs, so dof_eff = 44.95 (by the formula; the spread of R²
+  // over 20,000 draws is 0.2107 = √(2/44.95)). The mean of R² over the 200 is 1 ± 0.211/√200 =
+  // 1 ± 0.0149. R² > 1 + 2√(2/dof_eff) happens with probability 0.036: 7.2 ± 2.6 of 200; below
+  // 1 − 2√(2/dof_eff) with 0.008: 1.6 ± 1.3.
   std::mt19937_64 rng(20261213);
   const int repetitions = 200;
   double mean_reduced_chi2 = 0;
@@ -121,39 +123,41 @@ TEST_CASE("combine: with unequal errors, chi2 about the weighted mean has its ex
   for (int m = 0; m < repetitions; ++m) {
     const auto check = compare::check_scatter(synthetic_runs(4, 28, 1.0, 1.0, rng), "T");
     REQUIRE(check.dof == 84);
+    REQUIRE(check.effective_dof == doctest::Approx(44.953).epsilon(1e-4));
+    CHECK_FALSE(check.strips_correlated);
     mean_reduced_chi2 += check.chi2 / double(check.dof) / repetitions;
     significant += check.significant();
     significantly_low += check.significantly_low();
   }
-  CHECK(std::abs(mean_reduced_chi2 - 1) < 3 * 0.0109);
-  CHECK(significant <= int(6.1 + 3 * 2.4));
-  // below 1 − 2√(2/84): probability 0.0120 (scipy.stats.chi2.cdf(58.08, 84)), 2.4 ± 1.5 of 200
-  CHECK(significantly_low <= int(2.4 + 3 * 1.5));
+  CHECK(std::abs(mean_reduced_chi2 - 1) < 3 * 0.0149);
+  CHECK(significant <= int(7.2 + 3 * 2.6));
+  CHECK(significantly_low <= int(1.6 + 3 * 1.3));
 }
 
 TEST_CASE("combine: right errors are not scaled") {
-  std::mt19937_64 rng(1);
+  std::mt19937_64 rng(2);
   const auto runs = synthetic_runs(4, 28, 1.0, 1.0, rng);
   std::vector<std::string> warnings;
   const Table c = compare::combine_runs(runs, warnings);
   const auto check = compare::check_scatter(runs, "T");
   CHECK(check.dof == 84);
   CHECK(check.left_out.empty());
-  CHECK(std::abs(check.birge_ratio() - 1) < three_sigma_of_R(1.0, 84));
-  // √(1 + 2√(2/84)) = 1.1439; this seed falls below, as 97% of seeds do
-  CHECK(check.significant_ratio() == doctest::Approx(1.1439).epsilon(1e-4));
+  CHECK(std::abs(check.birge_ratio() - 1) < three_sigma_of_R(1.0, check.effective_dof));
+  // √(1 + 2√(2/44.95)) = 1.1924; this seed falls below, as 96% of seeds do
+  CHECK(check.significant_ratio() == doctest::Approx(1.1924).epsilon(1e-4));
   CHECK_FALSE(check.significant());
   for (std::size_t i = 0; i < c.rows(); ++i)
     CHECK(c.column("T_se")[i] == doctest::Approx(unscaled_se(runs, "T", i)).epsilon(1e-14));
   CHECK(warnings.empty());
   CHECK(has_comment(c, "T: R = "));
-  CHECK(has_comment(c, "dof = 84"));
+  CHECK(has_comment(c, "dof = 84, effective dof = 45"));
   CHECK(has_comment(c, "T_se not scaled"));
 }
 
 TEST_CASE("combine: errors 1.5 times too small are scaled by R, and the result is honest") {
-  // 4 runs × 100 strips (dof = 300): T scatters 1.5 times its stated errors, q by its errors.
-  // Missing T's excess has probability 2e-13 (scipy.stats.chi2.cdf(300 × 1.1633/2.25, 300)).
+  // 4 runs × 100 strips (dof = 300, dof_eff = 160.5): T scatters 1.5 times its stated errors, q
+  // by its errors. R² = 2.25 ± 0.25 against the limit 1.22: missing T's excess has a probability
+  // below 1e-9.
   std::mt19937_64 rng(2);
   const std::size_t strips = 100, dof = 300;
   const auto runs = synthetic_runs(4, strips, 1.5, 1.0, rng);
@@ -161,7 +165,7 @@ TEST_CASE("combine: errors 1.5 times too small are scaled by R, and the result i
   const Table c = compare::combine_runs(runs, warnings);
   const auto T = compare::check_scatter(runs, "T");
   CHECK(T.dof == dof);
-  CHECK(std::abs(T.birge_ratio() - 1.5) < three_sigma_of_R(1.5, dof));
+  CHECK(std::abs(T.birge_ratio() - 1.5) < three_sigma_of_R(1.5, T.effective_dof));
   REQUIRE(T.significant());
   for (std::size_t i = 0; i < strips; ++i) {
     CHECK(c.column("T_se")[i] ==
@@ -174,18 +178,21 @@ TEST_CASE("combine: errors 1.5 times too small are scaled by R, and the result i
   CHECK(has_comment(c, "T_se multiplied by"));
   CHECK(has_comment(c, "q_se not scaled"));
   // The scaled errors describe the combined mean's real error: Σ ((T̄ − T_true)/T_se)²/strips is a
-  // χ²_100/100 (1 ± 3√(2/100)) times (k/R)² (1 ± 2 × 3/√600); before scaling it is 2.25 times that
+  // χ²_100/100 (1 ± 3√(2/100)) times (k/R)² (1 ± 2 × 3/√(2 dof_eff)); before scaling it is 2.25
+  // times that
   double chi2_of_mean = 0;
   for (std::size_t i = 0; i < strips; ++i) {
     const double x = c.column("x")[i];
     chi2_of_mean += std::pow((c.column("T")[i] - (1 + x)) / c.column("T_se")[i], 2) / strips;
   }
-  CHECK(std::abs(chi2_of_mean - 1) < 3 * std::sqrt(2.0 / strips) + 6 / std::sqrt(600.0));
+  CHECK(std::abs(chi2_of_mean - 1) <
+        3 * std::sqrt(2.0 / strips) + 6 / std::sqrt(2 * T.effective_dof));
 }
 
 TEST_CASE("combine: errors twice too large are scaled down by R, and the result is honest") {
-  // 4 runs × 100 strips (dof = 300): T scatters half its stated errors (k = 0.5). χ²/dof = 0.25 ±
-  // 0.02, far below the limit 1 − 2√(2/300) = 0.837 (missed with probability < 1e-100).
+  // 4 runs × 100 strips (dof = 300, dof_eff = 160.5): T scatters half its stated errors (k = 0.5).
+  // R² = 0.25 ± 0.03, far below the limit 1 − 2√(2/160.5) = 0.777 (missed with probability
+  // < 1e-50).
   std::mt19937_64 rng(5);
   const std::size_t strips = 100, dof = 300;
   const auto runs = synthetic_runs(4, strips, 0.5, 1.0, rng);
@@ -193,9 +200,12 @@ TEST_CASE("combine: errors twice too large are scaled down by R, and the result 
   const Table c = compare::combine_runs(runs, warnings);
   const auto T = compare::check_scatter(runs, "T");
   CHECK(T.dof == dof);
-  CHECK(std::abs(T.birge_ratio() - 0.5) < three_sigma_of_R(0.5, dof));
-  CHECK(T.birge_ratio_uncertainty() == doctest::Approx(T.birge_ratio() / std::sqrt(600.0)));
-  CHECK(T.significant_low_ratio() == doctest::Approx(std::sqrt(1 - 2 * std::sqrt(2.0 / 300))));
+  CHECK(T.effective_dof == doctest::Approx(160.5).epsilon(1e-3));
+  CHECK(std::abs(T.birge_ratio() - 0.5) < three_sigma_of_R(0.5, T.effective_dof));
+  CHECK(T.birge_ratio_uncertainty() ==
+        doctest::Approx(T.birge_ratio() / std::sqrt(2 * T.effective_dof)));
+  CHECK(T.significant_low_ratio() ==
+        doctest::Approx(std::sqrt(1 - 2 * std::sqrt(2.0 / T.effective_dof))));
   REQUIRE(T.significantly_low());
   CHECK_FALSE(T.significant());
   for (std::size_t i = 0; i < strips; ++i) {
@@ -208,22 +218,25 @@ TEST_CASE("combine: errors twice too large are scaled down by R, and the result 
   CHECK(warnings[0].find("too large") != std::string::npos);
   CHECK(has_comment(c, "T_se multiplied by 0."));
   // After scaling the combined mean's errors are honest: Σ ((T̄ − T_true)/T_se)²/strips is 1 within
-  // 3√(2/100) plus R's own uncertainty (2 × 3/√600); before scaling it is 0.25.
+  // 3√(2/100) plus R's own uncertainty (2 × 3/√(2 dof_eff)); before scaling it is 0.25.
   double chi2_of_mean = 0;
   for (std::size_t i = 0; i < strips; ++i) {
     const double x = c.column("x")[i];
     chi2_of_mean += std::pow((c.column("T")[i] - (1 + x)) / c.column("T_se")[i], 2) / strips;
   }
-  CHECK(std::abs(chi2_of_mean - 1) < 3 * std::sqrt(2.0 / strips) + 6 / std::sqrt(600.0));
+  CHECK(std::abs(chi2_of_mean - 1) <
+        3 * std::sqrt(2.0 / strips) + 6 / std::sqrt(2 * T.effective_dof));
   // fewer than 8 dof: no shortfall is significant
   const auto two = synthetic_runs(2, 3, 0.01, 1.0, rng);
   CHECK(compare::check_scatter(two, "T").significant_low_ratio() == 0.0);
   CHECK_FALSE(compare::check_scatter(two, "T").significantly_low());
 }
 
-TEST_CASE("combine: two runs: chi2 is the sum of (x1 - x2)^2/(se1^2 + se2^2) over the strips") {
-  // by hand: (0.3²/0.05 = 1.8) + 0 + (0.4²/0.1 = 1.6) = 3.4 for 3 dof, R = √(3.4/3) = 1.0646, below
-  // the limit √(1 + 2√(2/3)) = 1.6227
+TEST_CASE("combine: two runs: R^2 = sum (x1 - x2)^2 / sum (se1^2 + se2^2), by hand") {
+  // by hand: Σ (x1 − x2)² = 0.09 + 0 + 0.16 = 0.25 over Σ (se1² + se2²) = 0.05 + 0.08 + 0.1 = 0.23:
+  // R² = 1.08696, chi2 = 3 R² = 3.26087 for 3 dof. Two runs give each strip one dof, weighted by
+  // s_i = (se1² + se2²)/2 = 0.025, 0.04, 0.05: dof_eff = (Σ s)²/Σ s² = 0.013225/0.004725 = 2.799,
+  // and the limit √(1 + 2√(2/2.799)) = 1.6403 is not reached
   Table a({"x", "T", "T_se"}, "a.csv"), b({"x", "T", "T_se"}, "b.csv");
   a.add_row({0.1, 1.0, 0.1});
   a.add_row({0.2, 2.0, 0.2});
@@ -232,21 +245,23 @@ TEST_CASE("combine: two runs: chi2 is the sum of (x1 - x2)^2/(se1^2 + se2^2) ove
   b.add_row({0.2, 2.0, 0.2});
   b.add_row({0.3, 2.6, 0.3});
   const auto check = compare::check_scatter({a, b}, "T");
-  CHECK(check.chi2 == doctest::Approx(3.4).epsilon(1e-12));
+  CHECK(check.chi2 == doctest::Approx(3 * 0.25 / 0.23).epsilon(1e-12));
   CHECK(check.dof == 3);
-  CHECK(check.birge_ratio() == doctest::Approx(std::sqrt(3.4 / 3)).epsilon(1e-12));
-  CHECK(check.significant_ratio() == doctest::Approx(1.6227).epsilon(1e-4));
+  CHECK(check.birge_ratio() == doctest::Approx(std::sqrt(0.25 / 0.23)).epsilon(1e-12));
+  CHECK(check.effective_dof == doctest::Approx(0.013225 / 0.004725).epsilon(1e-12));
+  CHECK(check.significant_ratio() == doctest::Approx(1.6403).epsilon(1e-4));
   CHECK_FALSE(check.significant());
 
-  // and on 2 runs × 200 strips (dof = 200): right errors give R = 1 ± 0.15; errors 1.5 times too
-  // small give R = 1.5 ± 0.225, beyond the limit √1.2 = 1.0954 (missed with probability 8e-9)
+  // and on 2 runs × 200 strips (dof = 200, dof_eff = 147.9): right errors give R = 1 ± 0.17; errors
+  // 1.5 times too small give R = 1.5 ± 0.26, beyond the limit 1.11 (missed with probability < 1e-6)
   std::mt19937_64 rng(3);
   const auto right = synthetic_runs(2, 200, 1.0, 1.0, rng);
   CHECK(std::abs(compare::check_scatter(right, "T").birge_ratio() - 1) <
-        three_sigma_of_R(1.0, 200));
+        three_sigma_of_R(1.0, compare::check_scatter(right, "T").effective_dof));
   const auto small = synthetic_runs(2, 200, 1.5, 1.0, rng);
   const auto check_small = compare::check_scatter(small, "T");
-  CHECK(std::abs(check_small.birge_ratio() - 1.5) < three_sigma_of_R(1.5, 200));
+  CHECK(std::abs(check_small.birge_ratio() - 1.5) <
+        three_sigma_of_R(1.5, check_small.effective_dof));
   CHECK(check_small.significant());
   std::vector<std::string> warnings;
   const Table c = compare::combine_runs(small, warnings);
@@ -298,4 +313,69 @@ TEST_CASE("combine: a user's own table: any NAME with NAME_se is checked") {
   CHECK_FALSE(has_comment(c, "z: "));
   CHECK(c.column("z_se")[0] == doctest::Approx(0.25));  // √(0.3² + 0.4²)/2
   CHECK(warnings.empty());
+}
+
+TEST_CASE("combine: strips that move together count as fewer degrees of freedom") {
+  // Two runs × 28 strips with right errors whose strips share a common mode (correlation 0.9
+  // between any two, as a run's q profile nearly is): each run says so in knudsen md's line,
+  // "independent strips of 28 (...): T = 1.224" (28/(1 + 0.81 × 27)). Then dof_eff = max(1,
+  // 20.71 × 1.224/28) = 1 and the limit R² > 1 + 2√2 is passed with probability 0.042 (200,000
+  // draws of the same statistic, numpy): 16.9 ± 4.0 of 400. Without the line the same draws are
+  // rescaled (R² beyond 1 ± 2√(2/20.71)) with probability 0.61: 244 ± 10 of 400.
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> gauss;
+  const std::size_t strips = 28;
+  const double rho = 0.9;
+  int scaled_with = 0, scaled_without = 0;
+  const int draws = 400;
+  for (int m = 0; m < draws; ++m) {
+    std::vector<Table> with, without;
+    for (int r = 0; r < 2; ++r) {
+      Table t({"x", "T", "T_se"}, "run" + std::to_string(r) + ".csv");
+      const double common = gauss(rng);
+      for (std::size_t i = 0; i < strips; ++i) {
+        const double x = (double(i) + 0.5) / double(strips);
+        const double se = 0.01 * (1 + 0.5 * std::sin(7 * x));
+        t.add_row(
+            {x, 1 + x + se * (std::sqrt(rho) * common + std::sqrt(1 - rho) * gauss(rng)), se});
+      }
+      without.push_back(t);
+      t.comments.push_back("independent strips of 28 (a test): T = 1.224");
+      with.push_back(std::move(t));
+    }
+    const auto a = compare::check_scatter(with, "T"), b = compare::check_scatter(without, "T");
+    REQUIRE(a.strips_correlated);
+    REQUIRE(a.effective_dof == 1.0);
+    REQUIRE_FALSE(b.strips_correlated);
+    REQUIRE(b.effective_dof == doctest::Approx(20.71).epsilon(1e-3));
+    scaled_with += a.significant() || a.significantly_low();
+    scaled_without += b.significant() || b.significantly_low();
+  }
+  MESSAGE("rescaled: " << scaled_with << " of 400 counting the correlation, " << scaled_without
+                       << " without");
+  CHECK(scaled_with <= int(16.9 + 3 * 4.0));
+  CHECK(scaled_without >= int(244 - 3 * 10));
+}
+
+TEST_CASE("combine: the combined profile says what its strips are worth, the runs' mean") {
+  std::mt19937_64 rng(7);
+  auto runs = synthetic_runs(2, 28, 1.0, 1.0, rng);
+  runs[0].comments.push_back("independent strips of 28 (one): T = 10, q = 1.5");
+  runs[1].comments.push_back("independent strips of 28 (two): T = 12, q = 2.5");
+  std::vector<std::string> warnings;
+  const Table c = compare::combine_runs(runs, warnings);
+  CHECK(has_comment(c, "independent strips of 28 (the mean of the runs'"));
+  CHECK(has_comment(c, "): T = 11, q = 2"));
+  int lines = 0;
+  for (const auto& line : c.comments) lines += line.rfind("independent strips of", 0) == 0;
+  CHECK(lines == 1);
+  // dof_eff = (Satterthwaite's for the unequal errors) × the mean fraction 11/28
+  const auto T = compare::check_scatter(runs, "T");
+  std::vector<Table> plain = runs;
+  for (auto& run : plain) run.comments.clear();
+  CHECK(T.effective_dof ==
+        doctest::Approx(compare::check_scatter(plain, "T").effective_dof * 11.0 / 28.0));
+  // one run without the line: the strips are taken as independent
+  runs[1].comments.pop_back();
+  CHECK_FALSE(compare::check_scatter(runs, "T").strips_correlated);
 }

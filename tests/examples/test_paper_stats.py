@@ -13,7 +13,7 @@ HEADER = """\
 # knudsen md fig7.toml: N = 4094, nu_bar = 0.0499968, e = 0.9, L/d = [35, 35, 35], seed = 1
 # knudsen combine: mean of 4 independent runs (replica 000 (seed 1), replica 001 (seed 2), replica 002 (seed 3), replica 003 (seed 4))
 # knudsen combine: nu: R = 0.742 +- 0.099 (chi2 = 15.43, dof = 28; significant below R = 0.682 and above R = 1.239): nu_se not scaled
-# knudsen combine: q: R = 0.195 +- 0.026 (chi2 = 1.063, dof = 28; significant below R = 0.682 and above R = 1.239): q_se multiplied by 0.195
+# knudsen combine: q: R = 0.195 +- 0.106 (chi2 = 1.063, dof = 28, effective dof = 1.7; significant below R = 0.000 and above R = 1.786): q_se not scaled
 # knudsen combine: T: R = 1.5 +- 0.2 (chi2 = 63, dof = 28; significant below R = 0.682 and above R = 1.239): T_se multiplied by 1.5
 # knudsen combine: gamma: scatter not checked: every strip has a zero gamma_se in some run
 x,nu,T,q,nu_se,T_se,q_se
@@ -28,8 +28,10 @@ def test_scatter_check_reads_the_combined_header(tmp_path):
     assert s["runs"] == 4
     assert set(s["quantities"]) == {"nu", "q", "T"}  # gamma was not checked
     q = s["quantities"]["q"]
-    assert (q["R"], q["R_se"], q["chi2"], q["dof"], q["scaled"]) == (0.195, 0.026, 1.063, 28, True)
+    assert (q["R"], q["R_se"], q["chi2"], q["dof"], q["dof_eff"], q["scaled"]) == \
+        (0.195, 0.106, 1.063, 28, 1.7, False)
     assert s["quantities"]["nu"]["scaled"] is False and s["quantities"]["T"]["R"] == 1.5
+    assert s["quantities"]["T"]["dof_eff"] == 28  # no effective dof: the strips' own count
     plain = tmp_path / "plain.csv"
     plain.write_text("# knudsen md scene.toml\nx,T,T_se\n0.5,1,0.1\n")
     assert paper_stats.scatter_check(str(plain)) == {"runs": None, "quantities": {}}

@@ -182,3 +182,62 @@ TEST_CASE("time-average error: a fast bounded part below the finest scale is abs
   CHECK(time_average_errors({x}, 1000).standard_error.front() ==
         time_average_errors({x}, 4).standard_error.front());
 }
+
+// ---- independent_count: what correlated strips are worth together
+
+namespace {
+// 28 series of 1,024 blocks: correlation rho between any two (a common mode), AR(1) in time with
+// coefficient phi (correlation time ~ 1/(1 − phi) blocks, short against a group of 64).
+std::vector<std::vector<double>> correlated_series(double rho, double phi, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss;
+  const std::size_t S = 28, n = 1024;
+  std::vector<std::vector<double>> x(S, std::vector<double>(n));
+  std::vector<double> previous(S, 0.0);
+  for (std::size_t b = 0; b < n; ++b) {
+    const double common = gauss(rng);
+    for (std::size_t s = 0; s < S; ++s) {
+      const double w = std::sqrt(rho) * common + std::sqrt(1 - rho) * gauss(rng);
+      previous[s] = b == 0 ? w : phi * previous[s] + std::sqrt(1 - phi * phi) * w;
+      x[s][b] = previous[s];
+    }
+  }
+  return x;
+}
+
+double mean_independent_count(double rho, double phi, int draws) {
+  std::mt19937_64 rng(31);
+  double sum = 0;
+  for (int k = 0; k < draws; ++k)
+    sum += knudsen::md::independent_count(correlated_series(rho, phi, rng));
+  return sum / draws;
+}
+}  // namespace
+
+TEST_CASE("independent_count: tr(C)^2/tr(C^2) of the strips' correlation, from 16 groups") {
+  // The truth for a common mode of correlation rho among S = 28: S/(1 + rho²(S − 1)) = 28, 8.16,
+  // 1.224 at rho = 0, 0.3, 0.9. Over 200 draws of this estimator (numpy, the same algorithm):
+  // rho = 0: mean 23.3, sd 2.3 (the clipping of the bias-corrected sum at 0 and Jensen's
+  // inequality lean low: fewer degrees of freedom, the cautious side); rho = 0.3 with phi = 0.9:
+  // mean 9.3, sd 3.3; rho = 0.9 with phi = 0.9: mean 1.257, sd 0.123. Tolerances: the bias seen
+  // there plus 3 sd of the mean of 100 draws.
+  const int draws = 100;
+  const double independent = mean_independent_count(0.0, 0.0, draws);
+  CHECK(independent > 23.3 - 3 * 2.3 / 10);
+  CHECK(independent <= 28.0);
+  CHECK(std::abs(mean_independent_count(0.3, 0.9, draws) - 8.16) < 1.2 + 3 * 3.3 / 10);
+  CHECK(std::abs(mean_independent_count(0.9, 0.9, draws) - 1.224) < 0.035 + 3 * 0.123 / 10);
+  // one series, or too few blocks for 16 groups: the count itself; series without variance: left
+  // out
+  std::mt19937_64 rng(32);
+  auto x = correlated_series(0.9, 0.0, rng);
+  CHECK(knudsen::md::independent_count({x[0]}) == 1.0);
+  CHECK(knudsen::md::independent_count(
+            {std::vector<double>(20, 1.0), std::vector<double>(20, 2.0)}) == 2.0);
+  x.resize(3);
+  x.push_back(std::vector<double>(1024, 5.0));
+  const double three = knudsen::md::independent_count(x);
+  CHECK(three >= 1.0);
+  CHECK(three < 1.5);  // three strongly correlated series, the constant one left out
+  CHECK(knudsen::md::independent_count(
+            {std::vector<double>(1024, 5.0), std::vector<double>(1024, 1.0)}) == 0.0);
+}

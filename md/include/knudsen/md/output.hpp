@@ -15,6 +15,12 @@ namespace knudsen::md {
 // The profile quantities in the order of the files' columns (those measured, then their *_se).
 inline constexpr const char* profile_quantities[] = {"nu", "T", "q", "q_kin", "q_coll", "gamma"};
 
+// The header line that says what a profile's strips are worth together, their errors being
+// correlated ("independent strips of 28 (...): nu = 19.7, T = 9.21, q = 1.24, ..."; see
+// ProfileColumn::independent_strips): knudsen combine counts its degrees of freedom with it.
+inline constexpr const char* independent_strips_prefix = "independent strips of";
+std::string independent_strips_line(const StripProfiles& strips, std::size_t reported);
+
 // The comment lines that head a profiles table: the scene's parameters (first, in the form
 // "knudsen md <scene>: N = …, nu_bar = …, e = …, L/d = [x, y, z], seed = …"), units, definitions.
 std::vector<std::string> profile_comments(const Scene& scene);

@@ -5,6 +5,7 @@
 // jackknife over the collection blocks (block averaging; valid when a block is much longer than
 // the correlation time, which a few hundred collisions per particle per block assures).
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct ProfileColumn {
   std::string name;
   std::vector<double> value;
   std::vector<double> error;
+  // How many independent measurements the reported strips' values are worth together, their
+  // errors being correlated between strips (md::independent_count); NaN when not estimated.
+  double independent_strips = std::numeric_limits<double>::quiet_NaN();
 };
 
 // One row per strip, all strips (the wall-adjacent ones marked).
@@ -99,8 +103,7 @@ struct Collection {
   std::vector<Block> blocks;
   std::vector<SeriesRow> series;
 };
-RunResults compute_results(const Scene& scene, const Collection& collection,
-                           const RunFacts& facts);
+RunResults compute_results(const Scene& scene, const Collection& collection, const RunFacts& facts);
 
 // Jackknife standard error over blocks: `estimate(b)` is the estimate without block b, and
 // `estimate(-1)` the estimate from all of them.

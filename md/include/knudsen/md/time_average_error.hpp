@@ -47,7 +47,7 @@ namespace knudsen::md {
 struct TimeAverageErrors {
   std::vector<double> standard_error;  // one per series: √(F(n)/n²)
   double correlation_time = 0.0;       // τ, in blocks, shared by the series
-  bool correlated = false;  // the correlated model was chosen (else white noise: a = 0)
+  bool correlated = false;             // the correlated model was chosen (else white noise: a = 0)
   double likelihood_ratio = 0.0;  // 2 (ln L_correlated − ln L_white), the statistic of that choice
   bool at_bound = false;  // τ came out at its upper bound n/8: the run is too short for its errors
 };
@@ -61,5 +61,18 @@ TimeAverageErrors time_average_errors(const std::vector<std::vector<double>>& se
 
 // One series.
 double time_average_error(const std::vector<double>& series);
+
+// How many independent measurements the time averages of several series are worth together,
+// when their errors are correlated (the strips of one profile: a slow mode of the system moves
+// many strips at once; for q, nearly the whole profile). With C the correlation matrix of the
+// averages' errors, the sum of k² independent χ²₁ variables weighted by C has the variance of
+// tr(C)²/tr(C²) independent ones (Satterthwaite), so that number is returned: the count of the
+// series when they are uncorrelated, 1 when they move as one. C is estimated from the means of
+// `groups` consecutive groups of blocks (groups longer than the correlation time, so that their
+// correlation is that of the whole run's averages), each off-diagonal C_ij² less its sampling bias
+// (1 − C_ij²)²/(groups − 1) (E[r²] = 1/(groups − 1) for uncorrelated normal pairs), the result
+// kept within [1, count]. Series with no variance are left out (0 when none varies). Returns the
+// count of series when there are fewer than 2·groups blocks.
+double independent_count(const std::vector<std::vector<double>>& series, std::size_t groups = 16);
 
 }  // namespace knudsen::md
