@@ -434,11 +434,20 @@ def calibration_lines(accuracy_dir):
              "system's correlation times being tens to hundreds of collisions per particle).")
     L.append("")
 
+    def verdict(v):
+        """inside 0.8–1.25; consistent (outside, but its ±1 sd interval reaches the range); outside"""
+        r, lo, hi = v
+        if 0.8 <= r <= 1.25:
+            return "inside"
+        if math.isfinite(lo) and math.isfinite(hi) and lo <= 1.25 and hi >= 0.8:
+            return "consistent"
+        return "outside"
+
     def cell(v):
         if v is None:
             return "—"
         r, lo, hi = v
-        flag = "" if 0.8 <= r <= 1.25 else " ⚠"
+        flag = {"inside": "", "consistent": " (?)", "outside": " ⚠"}[verdict(v)]
         return f"{r:.2f} [{lo:.2f}–{hi:.2f}]{flag}"
 
     for title, names in (("profiles (interior strips)", CALIBRATION_PROFILE),
@@ -456,19 +465,51 @@ def calibration_lines(accuracy_dir):
                     L.append(f"| {figure} ({fig['seeds']} seeds) | {int(length):,} ({method}) | "
                              f"{cellset['runs']} | " + " | ".join(cell(cellset.get(q)) for q in names) + " |")
         L.append("")
-    inside = total = 0
+    counts = {}  # over the cells of the tables above (a stretches row equal to its seeds row: once)
     for fig in c["figures"].values():
         for entry in fig["table"].values():
             for method, cellset in entry.items():
+                if method == "stretches" and cellset["runs"] == entry.get("seeds", {}).get("runs"):
+                    continue
                 for q, v in cellset.items():
-                    if q == "runs" or not isinstance(v, list):
+                    if not isinstance(v, list) or q not in CALIBRATION_PROFILE + CALIBRATION_GLOBAL:
                         continue
-                    total += 1
-                    inside += 0.8 <= v[0] <= 1.25
-    L.append(f"{inside} of {total} cells lie in 0.8–1.25 (⚠ marks the others; with 8 seeds a single "
-             "global quantity's r has a sampling spread of about ±25%, so read the stretches rows "
-             "and the intervals).")
+                    key = (method, "profile" if q in CALIBRATION_PROFILE else "global")
+                    counts.setdefault(key, {"inside": 0, "consistent": 0, "outside": 0})
+                    counts[key][verdict(v)] += 1
+    L.append("Cells by verdict: *inside* 0.8–1.25; *consistent* (?): outside, but within one "
+             "standard error of the range (with 8–10 seeds a single global quantity's r has a "
+             "sampling spread of about ±25%, so one seed-row cell cannot settle it); *outside* ⚠: "
+             "its ±1 sd interval misses the range.")
     L.append("")
+    L.append("| cells | inside | consistent (?) | outside ⚠ |")
+    L.append("|---|---|---|---|")
+    for (method, kind), n in sorted(counts.items()):
+        L.append(f"| {kind}, {method} | {n['inside']} | {n['consistent']} | {n['outside']} |")
+    L.append("")
+    spread_names = ["nu", "T", "q", "q_coll", "T_mean", "Z", "heat_flux_wall_low"]
+    rows = []
+    for figure, fig in c["figures"].items():
+        for length, entry in fig["table"].items():
+            sp = (entry.get("seeds") or {}).get("se_spread")
+            if not sp:
+                continue
+            rows.append(f"| {figure} | {int(length):,} | {entry['seeds']['runs']} | " + " | ".join(
+                "—" if not sp.get(q) else f"{100 * sp[q][0]:.0f}% ({sp[q][1]:.2f})"
+                for q in spread_names) + " |")
+    if rows:
+        L.append("**How much one run's error bar varies from run to run.** The coefficient of "
+                 "variation of the reported se over the seeds' independent runs (median over the "
+                 "interior strips), and in brackets E[1/se²]·E[se²] — 1 when every run reports the "
+                 "same; a χ² dividing each deviation by its own run's se is inflated by it, which is "
+                 "why `knudsen combine` pools the runs' variances before dividing (docs/md.md). r "
+                 "above says whether the errors are right on average; this says how far one run's "
+                 "can be off.")
+        L.append("")
+        L.append("| scene | collisions per particle | runs | " + " | ".join(spread_names) + " |")
+        L.append("|---|---|---|" + "---|" * len(spread_names))
+        L += rows
+        L.append("")
     return L
 
 

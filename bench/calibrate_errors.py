@@ -129,6 +129,21 @@ def ratio(values, errors, groups, rng=None):
     return r, r - se, r + se
 
 
+def se_spread(errors):
+    """How much one run's reported error varies from run to run: the coefficient of variation of
+    se over the runs (per strip, then the median over the strips), and E[1/se²]·E[se²] (1 when
+    every run reports the same; a χ² that divides each deviation by its own run's se is inflated by
+    it). errors: runs x points."""
+    e = np.where(np.isfinite(errors) & (errors > 0), errors, np.nan)
+    ok = np.all(np.isfinite(e), axis=0)
+    if not np.any(ok) or e.shape[0] < 3:
+        return None
+    e = e[:, ok]
+    cv = np.std(e, axis=0, ddof=1) / np.mean(e, axis=0)
+    inflation = np.mean(1 / e ** 2, axis=0) * np.mean(e ** 2, axis=0)
+    return [float(np.median(cv)), float(np.median(inflation))]
+
+
 def analyse(args):
     rng = np.random.default_rng(20261221)
     results = {"lengths": LENGTHS, "figures": {}}
@@ -151,7 +166,7 @@ def analyse(args):
                 groups = [r["seed"] for r in runs] if method == "seeds" else [r["seed"] for r in runs]
                 if method == "seeds":  # each run its own group
                     groups = list(range(len(runs)))
-                cell = {"runs": len(runs)}
+                cell = {"runs": len(runs), "se_spread": {}}
                 for q in PROFILE + ["energy_balance_residual"]:
                     if q not in runs[0]["strips"]:
                         continue
@@ -160,12 +175,14 @@ def analyse(args):
                     if not np.any(np.nan_to_num(e) > 0):
                         continue
                     cell[q] = ratio(v, e, groups, rng)
+                    cell["se_spread"][q] = se_spread(e)
                 for q in GLOBAL:
                     if runs[0]["global"].get(q) is None:
                         continue
                     v = np.array([[r["global"][q][0]] for r in runs], dtype=float)
                     e = np.array([[np.nan if r["global"][q][1] is None else r["global"][q][1]] for r in runs])
                     cell[q] = ratio(v, e, groups, rng)
+                    cell["se_spread"][q] = se_spread(e)
                 entry[method] = cell
             fig["table"][str(L)] = entry
         results["figures"][figure] = fig
@@ -195,7 +212,7 @@ def main():
         print(f"{figure} ({fig['seeds']} seeds): reported/actual")
         for L, entry in fig["table"].items():
             for method, cell in entry.items():
-                parts = [f"{q} {v[0]:.2f}" for q, v in cell.items() if q != "runs"]
+                parts = [f"{q} {v[0]:.2f}" for q, v in cell.items() if q not in ("runs", "se_spread")]
                 print(f"  {L:>6} {method:9s} ({cell['runs']:3d} runs): " + ", ".join(parts))
 
 
