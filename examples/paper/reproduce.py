@@ -381,11 +381,15 @@ def method_section(result):
                 f"{figures[0]['collect']:,} collisions per particle, paper "
                 f"{figures[0]['paper_collect']:,})")
              + ". The seeds are combined as `knudsen combine` does: the mean profile, and the standard "
-             "error of the mean from each seed's block-averaging errors, checked against the seeds' "
-             "scatter: R = √(χ²/dof) per quantity, χ² over strips and seeds of the deviations from "
-             "the weighted mean, dof = strips × (K − 1); where R differs from 1 by more than 2σ the "
-             "standard errors are multiplied by R (too small or too large). The uncertainties below "
-             "are those combined errors: checked, and where needed set, by independent seeds.",
+             "error of the mean from each seed's own errors (modelled from its blocks, docs/md.md), "
+             "checked against the seeds' scatter: per quantity R² = the seeds' squared deviations "
+             "from their mean over their stated variances, pooled over the strips; its sampling "
+             "spread is that of dof_eff degrees of freedom, dof = strips × (K − 1) times what a "
+             "run's correlated strips are worth together (measured by knudsen md: for q nearly one "
+             "strip, the whole profile moving as one); where R² lies beyond 1 ± 2√(2/dof_eff) "
+             "(2σ) the standard errors are multiplied by R (too small or too large). "
+             "The uncertainties below are those combined errors: checked, and where needed set, by "
+             "independent seeds.",
              ""]
     if mode != "full":
         lines += ["**This is the default mode:** it runs fewer seeds (2; `--full` runs 4) and a "
