@@ -166,11 +166,11 @@ std::string base_name(const std::string& se_name) {
 // its true k√(Σ_r σ²)/n. Recorded as chi2 = dof·R², dof = strips × (n − 1). Why not
 // Σ (x − x̃)²/σ_ri² about the weighted mean, each deviation over its own run's σ: every σ̂ is
 // itself an estimate, and E[1/σ̂²] > 1/σ² — for q on runs of 2,000 collisions per particle its
-// σ̂ scatters by 40–50% from run to run, and E[1/σ̂²]·E[σ̂²] = 3.1–3.9 (Figs. 2, 5, 7, 8c, 8 seeds'
-// 16 stretches each; bench/md_error_calibration --csv), so that χ² reads right errors as 1.7–2
-// times too small and rescaled q in 23–27% of pairs of seeds. The ratio of sums averages the σ̂²
-// before dividing: the same pairs give mean R² = 1.3–2.0 for q (its errors are 10–20% small at
-// that length) and 0.9–1.1 for ν, T and q_coll.
+// σ̂ scatters by 37–64% from run to run, and E[1/σ̂²]·E[σ̂²] = 3.0–4.9 (Figs. 2, 5, 7, 8c;
+// bench/calibrate_errors.py, docs/accuracy-vs-time.md §3a), so that χ² reads right errors as two
+// to three times too small. The ratio of sums averages the σ̂² before dividing: pairs of seeds
+// (bench/scatter_check_pairs.py) give mean R² = 1.1–2.2 for q at that length (its errors are in
+// fact 10–30% small there) and 0.9–1.1 for ν, T and q_coll.
 ScatterCheck check_scatter(const std::vector<Table>& runs, const std::string& name) {
   ScatterCheck check;
   if (runs.empty()) return check;
@@ -219,8 +219,9 @@ double ScatterCheck::birge_ratio() const {
 // 2.3% as dof_eff → ∞ (scipy.stats.chi2.sf(dof + 2√(2 dof), dof), R² taken as χ²/dof with dof_eff
 // degrees of freedom). dof_eff counts the correlation of a run's strips where the runs give it
 // (knudsen md's "independent strips" line): a q profile of two seeds, its strips worth ~1.5
-// independent ones, is then not rescaled on the chance value of one χ²₁ — with dof = 28 it was, in
-// 50–90% of pairs of seeds (Figs. 2, 5, 7, 8c at 2,000 and 8,000 collisions per particle).
+// independent ones, is then not rescaled on the chance value of one χ²₁: pairs of seeds of Figs.
+// 2, 5, 7, 8c at 2,000 and 8,000 collisions per particle (bench/scatter_check_pairs.py) rescale q
+// in 0–19% of pairs counting it, in 47–88% taking the strips as independent.
 double ScatterCheck::significant_ratio() const {
   return dof > 0 ? std::sqrt(1 + 2 * std::sqrt(2 / effective_dof)) : 0.0;
 }
