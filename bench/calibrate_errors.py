@@ -58,6 +58,18 @@ def scene_text(figure, seed, collect, blocks, equilibrate=None):
     return text.replace("[measure]\n", f"[measure]\nblocks = {blocks}\n")
 
 
+# Equilibration of the calibration's long runs where the scene's own is too short to reach a
+# stationary state: measured (docs/md.md, "Measurements", the errors against seeds), with 10,000 collisions per particle of
+# equilibration the first 2,000 of Fig. 5's collection still relax the same way in every seed
+# (their seed-mean of T_mean lies 4.1 standard errors above the later stretches'), so the seeds
+# agree better than independent stationary runs and every reported error looks too large
+# (r = 1.6-1.8 for T_mean, pressure, dissipation); after 30,000 the same 8 seeds give r = 0.94-0.96.
+# Fig. 8c kept r = 1.26-1.33 after 30,000 (2.3-2.7 after 10,000); 50,000 tests whether that too is
+# the equilibration's. The estimator is calibrated on stationary runs; the scenes keep the paper's
+# protocol, whose collection (10,000-100,000) dilutes the transient below its error bar.
+CALIBRATION_EQUILIBRATE = {"fig5": 30000, "fig8c": 50000}
+
+
 def run_seeds(args):
     """Long runs (seeds 1, 2, ...: the scene's equilibration, then 32,000 collisions per particle
     in 16,384 blocks) and short ones (seeds 11, 12, ...: 5,000 of equilibration, many thermal
@@ -66,10 +78,12 @@ def run_seeds(args):
     os.makedirs(args.runs, exist_ok=True)
     knudsen = os.path.join(args.build, "cli", "knudsen")
     jobs = []
-    plan = [(s, max(LENGTHS), 16 * 1024, None) for s in range(1, args.seeds + 1)]
+    plan = [(s, max(LENGTHS), 16 * 1024, "long")
+            for s in range(args.first_seed, args.first_seed + args.seeds)]
     plan += [(10 + s, 8000, 4096, 5000) for s in range(1, args.short_seeds + 1)]
-    for seed, collect, blocks, equilibrate in plan:
+    for seed, collect, blocks, kind in plan:
         for figure in args.figures:
+            equilibrate = CALIBRATION_EQUILIBRATE.get(figure) if kind == "long" else kind
             name = os.path.join(args.runs, f"{figure}-seed{seed}")
             if os.path.exists(name + ".h5"):
                 continue
@@ -197,6 +211,8 @@ def main():
                         help="further directories of run files (figN-seedS.h5) to analyse")
     parser.add_argument("--figures", nargs="+", default=["fig2", "fig5", "fig7", "fig8c"])
     parser.add_argument("--seeds", type=int, default=8, help="long runs per scene")
+    parser.add_argument("--first-seed", type=int, default=1,
+                        help="the first long run's number (its scene seed is 1000 + it)")
     parser.add_argument("--short-seeds", type=int, default=0, help="short runs per scene")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--report-only", action="store_true", help="analyse the existing run files")
