@@ -19,6 +19,7 @@
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_min.h>
+#include <gsl/gsl_statistics_double.h>
 #include <Eigen/Dense>
 
 namespace knudsen::compare {
@@ -423,6 +424,129 @@ std::vector<double> edge_grid(double nearest, double max_edge, double step) {
   return edges;
 }
 
+// The edges' intervals when the model does not hold exactly. The profile likelihood's width comes
+// from the curvature of χ² in ℓ near its minimum; where the data's departure is not of the
+// model's shape — real layers are not exactly A((ℓ − s)/(ℓ − s₀))² — χ²(ℓ) is flatter far from
+// the minimum than its curvature says and has secondary minima, and noise moves ℓ̂ between them
+// more than the Δχ² levels allow. Measured on profiles of the real Fig. 2 shape with independent
+// noise at the stated errors (bench/layer_coverage.py): the 95% intervals covered the noise-free
+// profile's edge in 84–86% of 200 draws at 32,000 and at 100,000 collisions per particle's
+// noise, and ℓ̂ scattered 1.8–2× the reported sd. (A sandwich variance at the minimum, which
+// corrects the curvature for the misfit, brought 89–92%: the problem is not local.)
+//
+// So each edge also gets a perturbation bootstrap: the whitened data plus B fresh draws of the
+// noise (z ~ N(0, I) in Σ's range), every draw refitted over the same candidates as the fit
+// (both walls together): ℓ̂*. The interval is Efron's bias-corrected percentile interval of the
+// ℓ̂* — [q(Φ(2z₀ + z_{α/2})), q(Φ(2z₀ + z_{1−α/2}))], z₀ = Φ⁻¹(share of ℓ̂* below ℓ̂) — and the
+// reported interval is the hull of it and the profile likelihood's (where the model holds both
+// are right; the hull costs 1.5–2.5 points of coverage there); the sd the larger of the two
+// half-widths at 68%. Two other bootstrap intervals were tried: the basic (reflected) one,
+// right to first order, under-covers on the real shape (89% at Fig. 2's hot wall), because where
+// noise has pushed ℓ̂ far out the draws mostly fall back (the law of the shift depends on where ℓ̂
+// lies: it is not a pivot); the hull of the basic and the plain percentile ones over-covers
+// (98–99%). Coverage with the bias-corrected interval: bench/layer_coverage.py and
+// docs/knudsen-layer.md ("Real shapes"); tests/compare/test_change_point.cpp asserts 90–98% on
+// the model's own shape and on Fig. 2's real one. The decay length keeps its profile interval:
+// its bootstrap on the profile's δ grid (19% steps, as wide as δ's scatter) under-covered, and
+// on a 4× finer one it over-covered Fig. 2 (99%) without mending Fig. 5's hot wall (88%).
+// The candidates' projections do not depend on the data, so a draw costs one product Vᵀz and
+// the pair search: B = 500 take about 20 ms.
+//
+// `value` maps a candidate to the parameter (its edge); returns the parameter's draws per wall.
+std::array<std::vector<double>, 2> bootstrap_draws(
+    const std::array<const Candidates*, 2>& walls, const Room& room,
+    const ChangePointSettings& settings, Eigen::Index residuals,
+    const std::function<double(const Column&)>& value) {
+  std::array<Candidates, 2> star;
+  for (int w = 0; w < 2; ++w)
+    if (walls[std::size_t(w)]) star[std::size_t(w)] = *walls[std::size_t(w)];
+  const bool both = walls[0] && walls[1];
+  const MatrixXd cross = both ? MatrixXd(walls[0]->V.transpose() * walls[1]->V) : MatrixXd();
+  // the pairs that leave room, once (the search below is the draws' whole cost)
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> allowed(cross.rows(), cross.cols());
+  for (Eigen::Index a = 0; a < cross.rows(); ++a)
+    for (Eigen::Index b = 0; b < cross.cols(); ++b)
+      allowed(a, b) =
+          room(reach(walls[0]->columns[std::size_t(a)]), reach(walls[1]->columns[std::size_t(b)]));
+  std::mt19937_64 random(settings.seed + 1);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::array<std::vector<double>, 2> draws;
+  VectorXd z(residuals);
+  for (int draw = 0; draw < settings.interval_draws; ++draw) {
+    for (Eigen::Index r = 0; r < residuals; ++r) z[r] = normal(random);
+    for (int w = 0; w < 2; ++w) {
+      const Candidates* c = walls[std::size_t(w)];
+      if (c) star[std::size_t(w)].vr = c->vr + c->V.transpose() * z;
+    }
+    std::array<std::optional<Eigen::Index>, 2> best;
+    double least = infinity;  // χ² less the draw's rss, the same for every candidate
+    if (both) {
+      for (Eigen::Index b = 0; b < cross.cols(); ++b) {
+        for (Eigen::Index a = 0; a < cross.rows(); ++a) {
+          if (!allowed(a, b)) continue;
+          const double chi2 = pair_chi2(Problem::Base{}, star[0].vr[a], star[0].vv[a],
+                                        star[1].vr[b], star[1].vv[b], cross(a, b));
+          if (chi2 < least) {
+            least = chi2;
+            best = {a, b};
+          }
+        }
+      }
+    } else {
+      const int w = walls[0] ? 0 : 1;
+      const Candidates& c = star[std::size_t(w)];
+      for (Eigen::Index a = 0; a < c.V.cols(); ++a) {
+        const double e = reach(c.columns[std::size_t(a)]);
+        if (!(w == 0 ? room(e, 0.0) : room(0.0, e))) continue;
+        const double chi2 = c.vv[a] > 1e-24 ? -c.vr[a] * c.vr[a] / c.vv[a] : 0.0;
+        if (chi2 < least) {
+          least = chi2;
+          best[std::size_t(w)] = a;
+        }
+      }
+    }
+    for (int w = 0; w < 2; ++w) {
+      if (best[std::size_t(w)])
+        draws[std::size_t(w)].push_back(
+            value(star[std::size_t(w)].columns[std::size_t(*best[std::size_t(w)])]));
+    }
+  }
+  return draws;
+}
+
+// The bias-corrected percentile interval of the draws of a parameter fitted at `best`, merged
+// into the profile likelihood's (hull); an end at the grid's end [first, last] is open. Returns
+// the draws' sd (half their central 68%), or NaN when there are too few draws.
+double merge_bootstrap(std::vector<double> d, double best, double first, double last,
+                       double confidence, Interval& interval) {
+  if (d.size() < 20) return nan;
+  std::sort(d.begin(), d.end());
+  const auto q = [&](double p) {
+    return gsl_stats_quantile_from_sorted_data(d.data(), 1, d.size(), p);
+  };
+  const double n = double(d.size());
+  const double below =
+      double(std::count_if(d.begin(), d.end(), [&](double v) { return v < best; })) +
+      0.5 * double(std::count(d.begin(), d.end(), best));
+  const double z0 = gsl_cdf_ugaussian_Pinv(std::clamp(below / n, 0.5 / n, 1.0 - 0.5 / n));
+  const double z = gsl_cdf_ugaussian_Pinv(0.5 + 0.5 * confidence);
+  const double low = q(gsl_cdf_ugaussian_P(2.0 * z0 - z));
+  const double high = q(gsl_cdf_ugaussian_P(2.0 * z0 + z));
+  if (interval.low) {
+    if (low <= first + 1e-12)
+      interval.low.reset();
+    else
+      interval.low = std::min(*interval.low, low);
+  }
+  if (interval.high) {
+    if (high >= last - 1e-12)
+      interval.high.reset();
+    else
+      interval.high = std::max(*interval.high, high);
+  }
+  return 0.5 * (q(0.841344746) - q(0.158655254));
+}
+
 }  // namespace
 
 ChangePointFit fit_change_points(const std::vector<double>& x_all, const std::vector<double>& y_all,
@@ -571,6 +695,25 @@ ChangePointFit fit_change_points(const std::vector<double>& x_all, const std::ve
     if (!sd.low) sd.low = problem.nearest(w);
     if (!d.edge_interval.low) d.edge_interval.low = problem.nearest(w);
     d.edge_sd = half_width(sd);
+  }
+
+  if (settings.interval_draws > 0 && (hinge[0] || hinge[1])) {
+    // with a free shape the fine grids hold 17 shapes per edge (3·10⁶ pairs a draw): the coarse
+    // ones (5 shapes, edges h/2 apart) keep the bootstrap at the fixed shape's cost
+    const auto& grid = one_shape ? fine : coarse;
+    const auto draws =
+        bootstrap_draws({hinge[0] ? &grid[0] : nullptr, hinge[1] ? &grid[1] : nullptr}, room,
+                        settings, problem.residuals(), [](const Column& c) { return c.edge; });
+    for (int w = 0; w < 2; ++w) {
+      if (!hinge[std::size_t(w)]) continue;
+      WallDeparture& d = fit.wall[std::size_t(w)];
+      // the nearest point bounds the edge from below whatever the draws: first = −∞ here
+      const double sd = merge_bootstrap(draws[std::size_t(w)], d.edge, -infinity,
+                                        grid[std::size_t(w)].columns.back().edge,
+                                        settings.confidence, d.edge_interval);
+      d.bootstrap_sd = sd;
+      if (std::isfinite(d.edge_sd) && std::isfinite(sd)) d.edge_sd = std::max(d.edge_sd, sd);
+    }
   }
 
   // The final fit: generalised least squares at the fitted edges and shapes.

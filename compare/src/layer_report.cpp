@@ -266,7 +266,9 @@ void print_layer_table(std::ostream& out, const LayerReport& report, double e, d
   if (settings.method == EdgeMethod::change_point) {
     out << fmt::format(
         "edges: change-point model (a layer where the test against the plateau alone gives p < "
-        "{}; {:.0f}% intervals from the profile likelihood; decay length delta of the departure)\n",
+        "{}; {:.0f}% intervals: the edge's the hull of the profile likelihood's and a "
+        "bias-corrected bootstrap's, the decay length's the profile likelihood's; decay length "
+        "delta of the departure)\n",
         settings.error_model.significance, 100 * settings.error_model.confidence);
   } else {
     out << fmt::format(

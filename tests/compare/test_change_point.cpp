@@ -368,3 +368,54 @@ TEST_CASE("change point, a steeper onset than the model's, over 1000 profiles" *
   MESSAGE("the m = 2 onset (Fig. 2-like layers), m free in [2, 6] (200 profiles)");
   run(fig2(), fig2_layers(), 200, 11, free_shape);
 }
+
+TEST_CASE("change point, Fig. 2's real profile shape: 95% intervals cover the noise-free edge") {
+  // The planted layers above have the model's own shape. Real layers do not: on the mean profile
+  // of 9 MD runs of Fig. 2 with independent noise at one run's actual error (the seeds' scatter
+  // at 32,000 collisions per particle; tests/data/fig2-real-shape.csv), the profile likelihood's
+  // 95% intervals alone covered the noise-free profile's edge in 84% (cold) and 78% (hot) of 200
+  // draws, the edges scattering 1.6-2.3x their reported sd (bench/layer_coverage.py). With the
+  // perturbation bootstrap (compare/src/change_point.cpp) they must cover in 90-98%, with the
+  // bias under half a strip. The truth is the edge the detector finds on the mean profile itself
+  // (its errors divided by 20: the same weights, no noise), the model's best fit to that shape.
+  const auto closure =
+      theory::make_closure("jenkins", {.restitution = 1.0, .diameter = 1.0 / 35.0});
+  const Profile clean =
+      profile_from_table(read_csv(KNUDSEN_SOURCE_DIR "/tests/data/fig2-real-shape.csv"));
+  Profile precise = clean;
+  for (auto* se : {&*precise.q_se, &*precise.T_se, &*precise.nu_se})
+    for (double& v : *se) v /= 20.0;
+  const LayerReport truth = analyse_knudsen_layers(*closure, precise);
+  REQUIRE(truth.cold.error_edge.distance);
+  REQUIRE(truth.hot.error_edge.distance);
+  const double edge[2] = {*truth.cold.error_edge.distance, *truth.hot.error_edge.distance};
+  const double decay[2] = {*truth.cold.error_edge.decay_length, *truth.hot.error_edge.decay_length};
+  std::mt19937_64 random(5);
+  int edges = 0, covered = 0, decays = 0, decay_covered = 0;
+  double sum = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const LayerReport r = analyse_knudsen_layers(*closure, noisy(clean, random));
+    const Edge* found[2] = {&r.cold.error_edge, &r.hot.error_edge};
+    for (int w = 0; w < 2; ++w) {
+      if (!found[w]->distance) continue;  // a layer this size is (nearly) always found
+      ++edges;
+      sum += *found[w]->distance - edge[w];
+      if (inside(*found[w]->interval, edge[w])) ++covered;
+      if (found[w]->decay_length_interval) {
+        ++decays;
+        if (inside(*found[w]->decay_length_interval, decay[w])) ++decay_covered;
+      }
+    }
+  }
+  MESSAGE("truth ", edge[0], ", ", edge[1], "; edges ", edges, ", covered ", covered, ", bias ",
+          sum / edges, "; decay lengths ", decay[0], ", ", decay[1], ": ", decays, ", covered ",
+          decay_covered);
+  CHECK(edges >= 396);
+  CHECK(covered >= 0.90 * edges);
+  CHECK(covered <= 0.98 * edges);
+  CHECK(std::abs(sum / edges) < 0.5 * strip);
+  // the decay length, which needs no edge, the same way
+  CHECK(decays == edges);
+  CHECK(decay_covered >= 0.90 * decays);
+  CHECK(decay_covered <= 0.98 * decays);
+}

@@ -46,6 +46,7 @@ struct ChangePointSettings {
   double confidence = 0.95;     // of the intervals
   int null_draws = 1000;        // simulated noise draws for the test's null distribution
   std::uint64_t seed = 1;       // of those draws: the same input gives the same report
+  int interval_draws = 500;     // the edges' perturbation bootstrap (0: profile likelihood only)
   int min_points = 8;           // fewer used points cannot separate two layers from an interior
   int min_interior_points = 4;  // points that no departure reaches, at any edge tried
   double max_edge = 0.5;        // a layer reaches at most this far from its wall (units of L):
@@ -64,12 +65,14 @@ struct WallDeparture {
   double statistic = 0.0;  // Λ = χ²(without) − χ²(with)
   double p_value = 1.0;    // P(Λ ≥ observed | no layer), from the simulated null; when Λ is far
                            // beyond every draw, the bound P(χ²_{n−k} ≥ Λ) (Λ is at most the
-                         // whitened residual's squared norm, a χ² with n − k degrees of freedom)
+  // whitened residual's squared norm, a χ² with n − k degrees of freedom)
   // Filled when present:
   double edge = 0.0;       // ℓ, distance from the wall (units of L): the best fit
   double edge_sd = 0.0;    // half the width of {ℓ: Δχ² ≤ 1}; NaN when that is unbounded
-  Interval edge_interval;  // {ℓ: Δχ² ≤ χ²(1) quantile at `confidence`}
-  double power = 1.0;      // m of the best fit
+  Interval edge_interval;  // the hull of {ℓ: Δχ² ≤ χ²(1) quantile at `confidence`} and the
+                           // perturbation bootstrap's interval (change_point.cpp says why)
+  double bootstrap_sd = 0.0;  // half the bootstrap's central 68% range (edge_sd: the larger one)
+  double power = 1.0;         // m of the best fit
   double departure_at_nearest = 0.0;   // A: the fitted departure at the nearest point
   std::optional<double> decay_length;  // δ of the exponential excess; nullopt: no fit
   double decay_length_sd = 0.0;        // NaN when unbounded
