@@ -421,7 +421,10 @@ def calibration_lines(accuracy_dir):
     L = ["### 3a. Are the standard errors right? Reported against the scatter of independent seeds", ""]
     L.append("From `/usr/bin/python3 bench/calibrate_errors.py --build build --runs out/calibration` "
              "(accuracy/calibration.json): each scene run with independent seeds, each for the "
-             "scene's equilibration and then 32,000 collisions per particle with 16,384 blocks; from "
+             "scene's equilibration (Figs. 5 and 8c: 30,000 and 50,000 collisions per particle, "
+             "`CALIBRATION_EQUILIBRATE` in the script: after the scenes' 10,000 their first stretch "
+             "still relaxes alike in every seed, docs/md.md) and then 32,000 collisions per particle "
+             "with 16,384 blocks; from "
              "every run the stretches of 2,000 … 32,000 collisions per particle are cut, the first of "
              "each length being exactly a run of that length with the default 1,024 blocks, and the "
              "engine's own `compute_results` gives each stretch's values and errors "

@@ -6,8 +6,8 @@
     ... --seeds 4 --short-seeds 4 --more-runs DIR   # fewer long runs, short ones, earlier runs
 
 Runs each scene (the paper's Figs. 2, 5, 7, 8c by default) with SEEDS independent long runs, each
-for the scene's equilibration and then 32,000 collisions per particle of collection with 16,384
-blocks (and SHORT_SEEDS short ones: 5,000 + 8,000 in 4,096 blocks), and cuts from every run file
+for the scene's equilibration (longer for Figs. 5 and 8c: CALIBRATION_EQUILIBRATE below) and then
+32,000 collisions per particle of collection with 16,384 blocks (and SHORT_SEEDS short ones: 5,000 + 8,000 in 4,096 blocks), and cuts from every run file
 the runs of 2,000, 4,000, ..., 32,000 collisions per particle that it holds: its first stretch
 of each length is exactly a run of that length (same equilibration; 1,024 blocks of the same
 collision counts, knudsen md's default), the later stretches are runs of that length started
@@ -59,14 +59,16 @@ def scene_text(figure, seed, collect, blocks, equilibrate=None):
 
 
 # Equilibration of the calibration's long runs where the scene's own is too short to reach a
-# stationary state: measured (docs/md.md, "Measurements", the errors against seeds), with 10,000 collisions per particle of
-# equilibration the first 2,000 of Fig. 5's collection still relax the same way in every seed
+# stationary state. Measured (docs/md.md, "Measurements", the errors against seeds): with 10,000
+# collisions per particle of equilibration the first 2,000 of Fig. 5's collection still relax the
+# same way in every seed
 # (their seed-mean of T_mean lies 4.1 standard errors above the later stretches'), so the seeds
 # agree better than independent stationary runs and every reported error looks too large
 # (r = 1.6-1.8 for T_mean, pressure, dissipation); after 30,000 the same 8 seeds give r = 0.94-0.96.
-# Fig. 8c kept r = 1.26-1.33 after 30,000 (2.3-2.7 after 10,000); 50,000 tests whether that too is
-# the equilibration's. The estimator is calibrated on stationary runs; the scenes keep the paper's
-# protocol, whose collection (10,000-100,000) dilutes the transient below its error bar.
+# Fig. 8c kept r = 1.26-1.33 after 30,000 (2.3-2.7 after 10,000) and gives 0.82-1.26 after 50,000.
+# The estimator is calibrated on stationary runs; the scenes keep the paper's protocol, whose
+# collection (10,000-100,000) dilutes the transient below its error bar. (Fig. 5 after 30,000 shows
+# a slower mode still, which no single run's errors hold: docs/md.md.)
 CALIBRATION_EQUILIBRATE = {"fig5": 30000, "fig8c": 50000}
 
 
