@@ -452,11 +452,11 @@ std::vector<double> edge_grid(double nearest, double max_edge, double step) {
 // The candidates' projections do not depend on the data, so a draw costs one product Vᵀz and
 // the pair search: B = 500 take about 20 ms.
 //
-// `value` maps a candidate to the parameter (its edge); returns the parameter's draws per wall.
-std::array<std::vector<double>, 2> bootstrap_draws(
-    const std::array<const Candidates*, 2>& walls, const Room& room,
-    const ChangePointSettings& settings, Eigen::Index residuals,
-    const std::function<double(const Column&)>& value) {
+// Returns the refitted edges per wall.
+std::array<std::vector<double>, 2> bootstrap_draws(const std::array<const Candidates*, 2>& walls,
+                                                   const Room& room,
+                                                   const ChangePointSettings& settings,
+                                                   Eigen::Index residuals) {
   std::array<Candidates, 2> star;
   for (int w = 0; w < 2; ++w)
     if (walls[std::size_t(w)]) star[std::size_t(w)] = *walls[std::size_t(w)];
@@ -498,7 +498,7 @@ std::array<std::vector<double>, 2> bootstrap_draws(
       for (Eigen::Index a = 0; a < c.V.cols(); ++a) {
         const double e = reach(c.columns[std::size_t(a)]);
         if (!(w == 0 ? room(e, 0.0) : room(0.0, e))) continue;
-        const double chi2 = c.vv[a] > 1e-24 ? -c.vr[a] * c.vr[a] / c.vv[a] : 0.0;
+        const double chi2 = single_chi2(Problem::Base{}, c, a);
         if (chi2 < least) {
           least = chi2;
           best[std::size_t(w)] = a;
@@ -508,17 +508,18 @@ std::array<std::vector<double>, 2> bootstrap_draws(
     for (int w = 0; w < 2; ++w) {
       if (best[std::size_t(w)])
         draws[std::size_t(w)].push_back(
-            value(star[std::size_t(w)].columns[std::size_t(*best[std::size_t(w)])]));
+            star[std::size_t(w)].columns[std::size_t(*best[std::size_t(w)])].edge);
     }
   }
   return draws;
 }
 
-// The bias-corrected percentile interval of the draws of a parameter fitted at `best`, merged
-// into the profile likelihood's (hull); an end at the grid's end [first, last] is open. Returns
-// the draws' sd (half their central 68%), or NaN when there are too few draws.
-double merge_bootstrap(std::vector<double> d, double best, double first, double last,
-                       double confidence, Interval& interval) {
+// The bias-corrected percentile interval of the draws of an edge fitted at `best`, merged into
+// the profile likelihood's (hull); an upper end at the grid's last edge is open (the lower end
+// is at least the nearest point already). Returns the draws' sd (half their central 68%), or NaN
+// when there are too few draws.
+double merge_bootstrap(std::vector<double> d, double best, double last, double confidence,
+                       Interval& interval) {
   if (d.size() < 20) return nan;
   std::sort(d.begin(), d.end());
   const auto q = [&](double p) {
@@ -532,12 +533,7 @@ double merge_bootstrap(std::vector<double> d, double best, double first, double 
   const double z = gsl_cdf_ugaussian_Pinv(0.5 + 0.5 * confidence);
   const double low = q(gsl_cdf_ugaussian_P(2.0 * z0 - z));
   const double high = q(gsl_cdf_ugaussian_P(2.0 * z0 + z));
-  if (interval.low) {
-    if (low <= first + 1e-12)
-      interval.low.reset();
-    else
-      interval.low = std::min(*interval.low, low);
-  }
+  if (interval.low) interval.low = std::min(*interval.low, low);
   if (interval.high) {
     if (high >= last - 1e-12)
       interval.high.reset();
@@ -703,14 +699,13 @@ ChangePointFit fit_change_points(const std::vector<double>& x_all, const std::ve
     const auto& grid = one_shape ? fine : coarse;
     const auto draws =
         bootstrap_draws({hinge[0] ? &grid[0] : nullptr, hinge[1] ? &grid[1] : nullptr}, room,
-                        settings, problem.residuals(), [](const Column& c) { return c.edge; });
+                        settings, problem.residuals());
     for (int w = 0; w < 2; ++w) {
       if (!hinge[std::size_t(w)]) continue;
       WallDeparture& d = fit.wall[std::size_t(w)];
-      // the nearest point bounds the edge from below whatever the draws: first = −∞ here
-      const double sd = merge_bootstrap(draws[std::size_t(w)], d.edge, -infinity,
-                                        grid[std::size_t(w)].columns.back().edge,
-                                        settings.confidence, d.edge_interval);
+      const double sd =
+          merge_bootstrap(draws[std::size_t(w)], d.edge, grid[std::size_t(w)].columns.back().edge,
+                          settings.confidence, d.edge_interval);
       d.bootstrap_sd = sd;
       if (std::isfinite(d.edge_sd) && std::isfinite(sd)) d.edge_sd = std::max(d.edge_sd, sd);
     }
