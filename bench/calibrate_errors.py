@@ -201,8 +201,36 @@ def analyse(args):
                     cell["se_spread"][q] = se_spread(e)
                 entry[method] = cell
             fig["table"][str(L)] = entry
+        fig["persistence"] = persistence(rows)
         results["figures"][figure] = fig
     return results
+
+
+def persistence(rows):
+    """Does each seed keep its own offset over its whole run? For the seeds with both halves of
+    the longest length (two stretches of 16,000 of a 32,000 run), per global quantity: the
+    correlation of the halves' values across the seeds, the spread of the halves' difference
+    (sd/√2: one half's scatter about its seed's mean), the mean reported se of a half, and the sd
+    of the seeds' means. Independent halves: correlation ~0, and the seed means spread by about
+    se/√2; a mode slower than the run: a positive correlation, halves closer than their errors."""
+    half = max(LENGTHS) // 2
+    by_seed = {}
+    for r in rows:
+        if r["length"] == half and r["stretch"] in (0, 1):
+            by_seed.setdefault(r["seed"], {})[r["stretch"]] = r["global"]
+    pairs = [v for v in by_seed.values() if len(v) == 2]
+    if len(pairs) < 4:
+        return None
+    out = {"seeds": len(pairs), "half_length": half}
+    for q in GLOBAL:
+        if any(p[k].get(q) is None or p[k][q][1] is None for p in pairs for k in (0, 1)):
+            continue
+        a = np.array([[p[0][q][0], p[1][q][0]] for p in pairs])
+        se = float(np.mean([[p[0][q][1], p[1][q][1]] for p in pairs]))
+        out[q] = {"correlation": float(np.corrcoef(a[:, 0], a[:, 1])[0, 1]),
+                  "half_scatter": float(np.std(a[:, 0] - a[:, 1], ddof=1) / math.sqrt(2.0)),
+                  "half_se": se, "seed_mean_sd": float(np.std(a.mean(axis=1), ddof=1))}
+    return out
 
 
 def main():
@@ -227,6 +255,15 @@ def main():
         json.dump(results, f, indent=1)
     os.replace(args.output + ".tmp", args.output)
     for figure, fig in results["figures"].items():
+        if fig.get("persistence"):
+            p = fig["persistence"]
+            print(f"{figure}: persistence over the two halves ({p['half_length']} each) of "
+                  f"{p['seeds']} seeds:")
+            for q, v in p.items():
+                if isinstance(v, dict):
+                    print(f"  {q}: correlation {v['correlation']:+.2f}, half scatter "
+                          f"{v['half_scatter']:.3g} against its se {v['half_se']:.3g}, seed means' "
+                          f"sd {v['seed_mean_sd']:.3g}")
         print(f"{figure} ({fig['seeds']} seeds): reported/actual")
         for L, entry in fig["table"].items():
             for method, cell in entry.items():
