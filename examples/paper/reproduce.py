@@ -404,7 +404,7 @@ def method_section(result):
         "against the plateau alone gives p < 0.01; the 95% interval is the hull of the profile "
         "likelihood's and a bias-corrected perturbation bootstrap's (500 noise draws refitted): "
         "95.5–97% coverage of planted edges of the model's shape, 90.5–96.5% on profiles of the "
-        "real shapes of Figs. 2, 5, 7 and 8c, where the profile likelihood alone covered 78–91% "
+        "real shapes of Figs. 2, 5, 7 and 8c, where the profile likelihood alone covered 78–92% "
         "(docs/knudsen-layer.md, bench/layer_coverage.py). An edge in λ_wall is ℓ/λ_wall "
         "with λ_wall = d/(6 ν̄_wall), ν̄_wall the mean ν between the wall and the edge (the "
         "paper's definition); its sd and 95% interval are divided by the same λ_wall. The "
