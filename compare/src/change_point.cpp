@@ -706,7 +706,6 @@ ChangePointFit fit_change_points(const std::vector<double>& x_all, const std::ve
       const double sd =
           merge_bootstrap(draws[std::size_t(w)], d.edge, grid[std::size_t(w)].columns.back().edge,
                           settings.confidence, d.edge_interval);
-      d.bootstrap_sd = sd;
       if (std::isfinite(d.edge_sd) && std::isfinite(sd)) d.edge_sd = std::max(d.edge_sd, sd);
     }
   }

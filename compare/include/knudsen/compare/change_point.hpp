@@ -68,10 +68,10 @@ struct WallDeparture {
   // whitened residual's squared norm, a χ² with n − k degrees of freedom)
   // Filled when present:
   double edge = 0.0;       // ℓ, distance from the wall (units of L): the best fit
-  double edge_sd = 0.0;    // half the width of {ℓ: Δχ² ≤ 1}; NaN when that is unbounded
+  double edge_sd = 0.0;    // the larger of half the width of {ℓ: Δχ² ≤ 1} (NaN when that is
+                           // unbounded) and half the bootstrap's central 68% range
   Interval edge_interval;  // the hull of {ℓ: Δχ² ≤ χ²(1) quantile at `confidence`} and the
                            // perturbation bootstrap's interval (change_point.cpp says why)
-  double bootstrap_sd = 0.0;  // half the bootstrap's central 68% range (edge_sd: the larger one)
   double power = 1.0;         // m of the best fit
   double departure_at_nearest = 0.0;   // A: the fitted departure at the nearest point
   std::optional<double> decay_length;  // δ of the exponential excess; nullopt: no fit
