@@ -202,6 +202,7 @@ def analyse(args):
                 entry[method] = cell
             fig["table"][str(L)] = entry
         fig["persistence"] = persistence(rows)
+        fig["onset"] = onset(rows)
         results["figures"][figure] = fig
     return results
 
@@ -231,6 +232,36 @@ def persistence(rows):
                   "half_scatter": float(np.std(a[:, 0] - a[:, 1], ddof=1) / math.sqrt(2.0)),
                   "half_se": se, "seed_mean_sd": float(np.std(a.mean(axis=1), ddof=1))}
     return out
+
+
+def onset(rows):
+    """Are the first stretches (right after the equilibration) independent stationary runs like
+    the later ones? Per length up to 8,000 and global quantity: the first stretches' scatter over
+    the seeds against the later stretches' scatter (their ratio and the one-sided F-test's p-value
+    for "the first scatter less": the seeds still share their start), and the distance of the
+    first stretches' mean from the later ones' in the first mean's standard errors (a transient
+    all seeds share). The "seeds" rows of the table use the first stretches alone."""
+    from scipy import stats
+    out = {}
+    for L in [L for L in LENGTHS if L <= 8000]:
+        first = [r["global"] for r in rows if r["length"] == L and r["stretch"] == 0]
+        later = [r["global"] for r in rows if r["length"] == L and r["stretch"] > 0]
+        if len(first) < 4 or len(later) < 4:
+            continue
+        entry = {"first": len(first), "later": len(later)}
+        for q in GLOBAL:
+            f = [g[q][0] for g in first if g.get(q) is not None]
+            l = [g[q][0] for g in later if g.get(q) is not None]
+            if len(f) < 4 or len(l) < 4:
+                continue
+            sf, sl = float(np.std(f, ddof=1)), float(np.std(l, ddof=1))
+            if not sl > 0:
+                continue
+            p = float(stats.f.cdf((sf / sl) ** 2, len(f) - 1, len(l) - 1))
+            z = float((np.mean(f) - np.mean(l)) / (sl / math.sqrt(len(f))))
+            entry[q] = {"scatter_ratio": sf / sl, "p_less": p, "mean_offset_se": z}
+        out[str(L)] = entry
+    return out or None
 
 
 def main():
@@ -264,6 +295,11 @@ def main():
                     print(f"  {q}: correlation {v['correlation']:+.2f}, half scatter "
                           f"{v['half_scatter']:.3g} against its se {v['half_se']:.3g}, seed means' "
                           f"sd {v['seed_mean_sd']:.3g}")
+        for L, entry in (fig.get("onset") or {}).items():
+            parts = [f"{q} {v['scatter_ratio']:.2f} (p {v['p_less']:.3f}, mean {v['mean_offset_se']:+.1f} se)"
+                     for q, v in entry.items() if isinstance(v, dict)]
+            print(f"{figure}: first stretches of {L} ({entry['first']}) against later ones "
+                  f"({entry['later']}), scatter ratio: " + ", ".join(parts))
         print(f"{figure} ({fig['seeds']} seeds): reported/actual")
         for L, entry in fig["table"].items():
             for method, cell in entry.items():

@@ -223,12 +223,28 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
   if (scene.walls) {
     out.x_cm =
         global("x_cm", [&](const GlobalTotals& g) { return g.x_sum_time / (N * g.duration) / Lx; });
-    out.heat_flux_wall_low = global("heat_flux_wall_low", [&](const GlobalTotals& g) {
+    // The two walls' heat fluxes share one model of their block series (one correlation time,
+    // each wall its own white and correlated parts), as a profile's strips do: the energy the gas
+    // holds relaxes with one time and both walls exchange it. Fitted apart, each wall's short run
+    // often missed its anti-correlation and reported white noise, errors too large: reported /
+    // actual at 2,000 collisions per particle, apart → together, over 128-304 stretches of
+    // independent seeds (bench/calibrate_errors.py, docs/accuracy-vs-time.md section 3): Fig. 2
+    // 1.22 → 1.02 (cold wall), 1.35 → 1.27 (hot); Fig. 5 1.29 → 1.09, 1.33 → 1.15; Fig. 7 1.07 →
+    // 1.00, 1.10 → 1.00; Fig. 8c 1.22 → 1.14, 1.17 → 1.08; from 8,000 on, changes within ±0.04.
+    // (Sharing it with the strips' q as well made the errors too large at 8,000: Fig. 2's hot
+    // wall 1.30.)
+    auto wall_low = [&](const GlobalTotals& g) {
       return g.wall_energy[0] / (area * g.duration) * Lx * Lx * Lx;
-    });
-    out.heat_flux_wall_high = global("heat_flux_wall_high", [&](const GlobalTotals& g) {
+    };
+    auto wall_high = [&](const GlobalTotals& g) {
       return -g.wall_energy[1] / (area * g.duration) * Lx * Lx * Lx;
-    });
+    };
+    const std::vector<double> wall_errors =
+        errors_of({pseudo_values(B, [&](long without) { return wall_low(sums.global(without)); }),
+                   pseudo_values(B, [&](long without) { return wall_high(sums.global(without)); })},
+                  "heat_flux_wall_low/high", block_length, out.warnings);
+    out.heat_flux_wall_low = Estimate{wall_low(sums.global_total), wall_errors[0]};
+    out.heat_flux_wall_high = Estimate{wall_high(sums.global_total), wall_errors[1]};
   }
   if (scene.restitution < 1.0) {
     out.dissipation_rate = global("dissipation_rate", [&](const GlobalTotals& g) {
