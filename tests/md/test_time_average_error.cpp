@@ -141,6 +141,41 @@ TEST_CASE("time-average error: series share the correlation time; constant serie
   CHECK(std::isnan(time_average_error({1.0, 2.0, 3.0})));
 }
 
+TEST_CASE("time-average error: two fluxes that share their correlation time, fitted together") {
+  // The two walls' heat fluxes (md/results.cpp): each a bounded-integral flux as above, with its
+  // own white and bounded parts but one correlation time, here τ = 16 blocks (n/τ = 64, where a
+  // single series' τ is poorly determined). Fitted apart, a run often misses the anti-correlation
+  // and reports white noise: the rms error comes out ~1.4–1.5 × the truth; fitted together the
+  // shared τ is found and the errors lie in the calibration window 0.8–1.25 (1.07–1.22 over four
+  // seeds of 200 draws; this seed 1.07).
+  const std::size_t n = 1024;
+  const double rho = std::exp(-1.0 / 16.0);
+  const double sigma_E2 = 4.0 / (1.0 - rho * rho);
+  const double truth =
+      1.0 / double(n) + 2.0 * sigma_E2 * (1.0 - std::pow(rho, double(n))) / (double(n) * double(n));
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> gauss;
+  double apart = 0.0, together = 0.0;
+  const int draws = 200;
+  for (int k = 0; k < draws; ++k) {
+    std::vector<std::vector<double>> walls(2, std::vector<double>(n));
+    for (auto& x : walls) {
+      const std::vector<double> E = ar1(n + 1, rho, rng);
+      for (std::size_t b = 0; b < n; ++b) x[b] = gauss(rng) - 2.0 * (E[b + 1] - E[b]);
+    }
+    const double one = time_average_errors({walls[0]}).standard_error[0];
+    const double both = time_average_errors(walls).standard_error[0];
+    apart += one * one;
+    together += both * both;
+  }
+  apart = std::sqrt(apart / draws / truth);
+  together = std::sqrt(together / draws / truth);
+  MESSAGE("two walls, tau = 16 blocks: reported/true apart " << apart << ", together " << together);
+  CHECK(apart > 1.25);
+  CHECK(together > 0.8);
+  CHECK(together < 1.25);
+}
+
 TEST_CASE("time-average error: a fast bounded part below the finest scale is absorbed") {
   // x_b = w_b − 6 (E_{b+1} − E_b) + slow AR(1): a heat flux's fast ringing (E with τ = 0.7
   // blocks, its integral bounded) on top of a positively correlated part (τ = 20 blocks). The
