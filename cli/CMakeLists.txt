@@ -15,7 +15,7 @@ add_executable(knudsen
   study_file.cpp)
 target_link_libraries(knudsen PRIVATE knudsen::conduction knudsen::compare knudsen::md
                                       knudsen::parallel knudsen::theory knudsen::common CLI11::CLI11 fmt::fmt
-                                      nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus knudsen_warnings)
+                                      nlohmann_json::nlohmann_json knudsen_toml_input knudsen_warnings)
 # bin/knudsen finds the project's libraries in lib/ relative to itself.
 file(RELATIVE_PATH knudsen_bin_to_lib ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
 set_target_properties(knudsen PROPERTIES INSTALL_RPATH "$ORIGIN/${knudsen_bin_to_lib}")

@@ -13,6 +13,7 @@
 
 #include "knudsen/common/error.hpp"
 #include "knudsen/common/range.hpp"
+#include "knudsen/common/toml_input.hpp"
 #include "knudsen/theory/closure.hpp"
 #include "knudsen/theory/radial_distribution.hpp"
 #include "replicas.hpp"
@@ -21,25 +22,8 @@ namespace knudsen::cli {
 
 namespace {
 
-// "study.toml:7: axes.e" — where a key's value was written.
-std::string where(const std::string& source, const toml::node& node, const std::string& key) {
-  const auto line = node.source().begin.line;
-  return line == 0 ? fmt::format("{}: {}", source, key)
-                   : fmt::format("{}:{}: {}", source, line, key);
-}
-
-void check_keys(const toml::table& table, const std::string& prefix, const std::string& source,
-                const std::vector<std::string>& allowed) {
-  for (auto&& [key, node] : table) {
-    const std::string name(key.str());
-    if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
-    try {
-      throw_unknown_name("key", name, allowed);
-    } catch (const InputError& error) {
-      throw InputError(fmt::format("{}: {}", where(source, node, prefix + name), error.what()));
-    }
-  }
-}
+using toml_input::check_keys;
+using toml_input::where;
 
 // A list of names, each one of `valid`, none twice.
 std::vector<std::string> names(const toml::node& node, const std::string& key,
@@ -128,13 +112,7 @@ std::vector<std::string> Study::layer_arguments() const {
 }
 
 Study parse_study(const std::string& text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& error) {
-    throw InputError(fmt::format("{}:{}: {}", source, error.source().begin.line,
-                                 std::string(error.description())));
-  }
+  toml::table root = toml_input::parse(text, source);
   Study study;
   study.source = source;
   study.text = text;

@@ -29,7 +29,7 @@ knudsen_add_library(md
     src/vibrating_wall.cpp
     src/moving_wall.cpp
   DEPENDS knudsen::common
-  PRIVATE_DEPENDS fmt::fmt GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::HDF5)
+  PRIVATE_DEPENDS fmt::fmt GSL::gsl $<BUILD_INTERFACE:knudsen_toml_input> nlohmann_json::nlohmann_json PkgConfig::HDF5)
 # The event loop's helpers are inline functions: keep them out of the dynamic symbol table so that
 # they are called (or inlined) directly, never through the PLT. sqrt need not set errno (it never
 # sees a negative argument); neither flag changes a single result.

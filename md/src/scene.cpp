@@ -13,43 +13,17 @@
 #include <toml++/toml.h>
 
 #include "knudsen/common/error.hpp"
+#include "knudsen/common/toml_input.hpp"
 #include "knudsen/md/wall_law.hpp"
 
 namespace knudsen::md {
 
 namespace {
 
+using toml_input::check_keys;
+using toml_input::where;
+
 constexpr double sphere_volume = std::numbers::pi / 6.0;  // d = 1
-
-// "scene.toml:12: system.e" — where a key's value was written.
-std::string where(const std::string& source, const toml::node& node, const std::string& key) {
-  const auto line = node.source().begin.line;
-  if (line == 0) return fmt::format("{}: {}", source, key);
-  return fmt::format("{}:{}: {}", source, line, key);
-}
-
-// Rejects keys of `table` not in `allowed`, with a "did you mean" hint.
-void check_keys(const toml::table& table, const std::string& prefix, const std::string& source,
-                const std::vector<std::string>& allowed) {
-  for (auto&& [key, node] : table) {
-    const std::string name(key.str());
-    if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
-    std::string hint;
-    std::size_t best = 3;
-    for (const auto& candidate : allowed) {
-      const std::size_t distance = edit_distance(name, candidate);
-      if (distance < best) {
-        best = distance;
-        hint = fmt::format(" (did you mean '{}'?)", candidate);
-      }
-    }
-    std::string valid;
-    for (const auto& candidate : allowed) valid += (valid.empty() ? "" : ", ") + candidate;
-    throw InputError(fmt::format("{}: unknown key; valid keys in [{}]: {}{}",
-                                 where(source, node, prefix + name),
-                                 prefix.substr(0, prefix.size() - 1), valid, hint));
-  }
-}
 
 class Reader {
  public:
@@ -297,13 +271,7 @@ std::array<int, 3> plan_lattice(const Vec3& box, bool walls, std::size_t N, cons
 }
 
 Scene parse_scene(const std::string& text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& error) {
-    throw InputError(fmt::format("{}:{}: {}", source, error.source().begin.line,
-                                 std::string(error.description())));
-  }
+  toml::table root = toml_input::parse(text, source);
   check_keys(root, "", source, {"system", "walls", "run", "measure", "engine", "overrides"});
   apply_overrides(root, source);
   Scene scene;
