@@ -490,6 +490,28 @@ def calibration_lines(accuracy_dir):
     for (method, kind), n in sorted(counts.items()):
         L.append(f"| {kind}, {method} | {n['inside']} | {n['consistent']} | {n['outside']} |")
     L.append("")
+    position_names = ["nu", "T", "q"]
+    rows = []
+    for figure, fig in c["figures"].items():
+        for length, entry in fig["table"].items():
+            bp = (entry.get("stretches") or {}).get("by_position")
+            if not bp or int(length) > 8000:
+                continue
+            rows.append(f"| {figure} | {int(length):,} | {entry['stretches']['runs']} | " + " | ".join(
+                "—" if not bp.get(q) else f"{cell(bp[q]['outer'])} / {cell(bp[q]['middle'])}"
+                for q in position_names) + " |")
+    if rows:
+        L.append("**Where in the box.** r over the outer thirds of the interior strips (next to the "
+                 "walls) / over the central third, from every stretch (the lengths with the most "
+                 "runs). A pooled r of 1 can hide errors too small in the middle and too large near "
+                 "the walls, and the interior heat-flux error and the layer's plateau are read from "
+                 "the middle. (Before q's errors came from the energy balance, md/src/results.cpp, "
+                 "Fig. 2's q at 2,000 read 0.93 / 0.74, Fig. 5's 0.92 / 0.73, Fig. 7's 0.92 / 0.84.)")
+        L.append("")
+        L.append("| scene | collisions per particle | runs | " + " | ".join(position_names) + " |")
+        L.append("|---|---|---|" + "---|" * len(position_names))
+        L += rows
+        L.append("")
     spread_names = ["nu", "T", "q", "q_coll", "T_mean", "Z", "heat_flux_wall_low"]
     rows = []
     for figure, fig in c["figures"].items():

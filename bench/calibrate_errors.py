@@ -192,6 +192,8 @@ def analyse(args):
                         continue
                     cell[q] = ratio(v, e, groups, rng)
                     cell["se_spread"][q] = se_spread(e)
+                    if method == "stretches":
+                        cell.setdefault("by_position", {})[q] = by_position(v, e, groups, rng)
                 for q in GLOBAL:
                     if runs[0]["global"].get(q) is None:
                         continue
@@ -205,6 +207,19 @@ def analyse(args):
         fig["onset"] = onset(rows)
         results["figures"][figure] = fig
     return results
+
+
+def by_position(values, errors, groups, rng):
+    """r where in the box: over the outer thirds of the interior strips (next to the walls) and
+    over the central third, each pooled as in ratio(). A pooled r of 1 can hide errors too small
+    in the middle and too large near the walls; the interior heat-flux error and the layer's
+    plateau are read from the middle strips."""
+    n = values.shape[1]
+    third = n // 3
+    middle = np.arange(third, n - third)
+    outer = np.concatenate([np.arange(0, third), np.arange(n - third, n)])
+    return {"outer": ratio(values[:, outer], errors[:, outer], groups, rng),
+            "middle": ratio(values[:, middle], errors[:, middle], groups, rng)}
 
 
 def persistence(rows):
@@ -303,7 +318,7 @@ def main():
         print(f"{figure} ({fig['seeds']} seeds): reported/actual")
         for L, entry in fig["table"].items():
             for method, cell in entry.items():
-                parts = [f"{q} {v[0]:.2f}" for q, v in cell.items() if q not in ("runs", "se_spread")]
+                parts = [f"{q} {v[0]:.2f}" for q, v in cell.items() if q not in ("runs", "se_spread", "by_position")]
                 print(f"  {L:>6} {method:9s} ({cell['runs']:3d} runs): " + ", ".join(parts))
 
 

@@ -353,6 +353,43 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
   }
   if (q.q) {
     column("q", [&](long b, int s) { return kinetic(b, s) + collisional(b, s); });
+    // q's standard error from the energy balance (eq 18). In a steady state the energy that
+    // crosses the plane x in a time t is what the cold wall delivered less what was dissipated in
+    // [0, x], up to the change of the energy held in [0, x] (bounded): so a strip's flux and
+    // q_wall_low − ∫₀ˣ γ dx′ have the same mean and the same long-time variance (at e = 1 the
+    // second is the wall's flux at every x, and the seeds' scatter of q is indeed flat across the
+    // interior). The strip's own block series is anti-correlated over the time the energy between
+    // it and the walls relaxes, longest in the middle of the box, and the one-exponential model
+    // (time_average_error.hpp) read the middle strips' errors too small; the balance's series it
+    // reads right. Reported/actual over the outer thirds / the central third of the interior
+    // strips, 2,000 collisions per particle (bench/calibrate_errors.py, "where in the box"): Fig. 2
+    // 0.93 / 0.74 → 0.88 / 0.87 (304 stretches), Fig. 5 0.92 / 0.73 → 0.92 / 0.92, Fig. 7 0.92 /
+    // 0.84 → 0.90 / 0.94; at 8,000 the middle third 0.79–0.82 → 0.91–0.97. The value stays the
+    // strip's own measurement. Used where the balance is exact: fixed walls, no gravity (its work
+    // on the particles in [0, x] is not bounded), and γ measured unless e = 1.
+    const bool fixed_walls =
+        scene.walls && scene.wall_reach[0] == 0.0 && scene.wall_reach[1] == 0.0;
+    if (fixed_walls && scene.gravity == 0.0 && (q.gamma || scene.restitution == 1.0)) {
+      const double h = w / Lx;
+      auto balance = [&](long b, int s) {  // q_wall_low − ∫₀^{x_s} γ dx (eq 18), x_s the centre
+        const GlobalTotals& g = sums.global(b);
+        double flux = g.wall_energy[0] / (area * g.duration) * L3;
+        if (q.gamma) {
+          for (int k = 0; k < s; ++k) flux -= h * dissipation(b, k);
+          flux -= 0.5 * h * dissipation(b, s);
+        }
+        return flux;
+      };
+      std::vector<std::vector<double>> series;
+      const std::vector<std::size_t> rows = strips.reported();
+      for (std::size_t s : rows) {
+        series.push_back(
+            pseudo_values(B, [&](long without) { return balance(without, static_cast<int>(s)); }));
+      }
+      const std::vector<double> errors = errors_of(series, "q", block_length, out.warnings);
+      ProfileColumn& flux = strips.columns.back();
+      for (std::size_t k = 0; k < rows.size(); ++k) flux.error[rows[k]] = errors[k];
+    }
     column("q_kin", kinetic);
     column("q_coll", collisional);
   }

@@ -135,6 +135,31 @@ TEST_CASE("thermal walls, e = 1: uniform heat flux, closed energy balance, Ensko
     CHECK(T.error[s] == doctest::Approx(model.standard_error[s]).epsilon(1e-9));
   }
 
+  // q's reported errors come from the energy balance (results.cpp): at e = 1 the energy through
+  // every plane is the cold wall's, up to bounded terms, so every interior strip's error is the
+  // model's error of the cold-wall flux series (one copy per strip, fitted together), recomputed
+  // here from the raw blocks — not the strip's own series, whose middle errors the model reads
+  // too small (docs/accuracy-vs-time.md, "Where in the box").
+  {
+    const double L3 = text.Lx * text.Lx * text.Lx, area = text.Ly * text.Lz;
+    auto wall = [&](long without) {
+      double energy = 0.0, duration = 0.0;
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        if (static_cast<long>(b) == without) continue;
+        energy += blocks[b].global.wall_energy[0];
+        duration += blocks[b].global.duration;
+      }
+      return energy / (area * duration) * L3;
+    };
+    std::vector<double> series;
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+      series.push_back(n * wall(-1) - (n - 1.0) * wall(long(b)));
+    const knudsen::md::TimeAverageErrors balance =
+        knudsen::md::time_average_errors(std::vector<std::vector<double>>(rows.size(), series));
+    for (std::size_t s : rows)
+      CHECK(q.error[s] == doctest::Approx(balance.standard_error[0]).epsilon(1e-9));
+  }
+
   double chi2 = 0.0;
   for (std::size_t s : rows) {
     const Estimate d =
