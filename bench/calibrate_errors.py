@@ -67,8 +67,7 @@ def scene_text(figure, seed, collect, blocks, equilibrate=None):
 # (r = 1.6-1.8 for T_mean, pressure, dissipation); after 30,000 the same 8 seeds give r = 0.94-0.96.
 # Fig. 8c kept r = 1.26-1.33 after 30,000 (2.3-2.7 after 10,000) and gives 0.82-1.26 after 50,000.
 # The estimator is calibrated on stationary runs; the scenes keep the paper's protocol, whose
-# collection (10,000-100,000) dilutes the transient below its error bar. (Fig. 5's first stretch
-# of 2,000 after 30,000 still scatters 1.4 times as much as its later ones: docs/md.md.)
+# collection (10,000-100,000) dilutes the transient below its error bar.
 CALIBRATION_EQUILIBRATE = {"fig5": 30000, "fig8c": 50000}
 
 
