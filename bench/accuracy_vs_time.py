@@ -512,6 +512,30 @@ def calibration_lines(accuracy_dir):
         L.append("|---|---|---|" + "---|" * len(position_names))
         L += rows
         L.append("")
+    batch_names = ["T_mean", "pressure", "collision_rate", "heat_flux_wall_low",
+                   "heat_flux_wall_high", "dissipation_rate"]
+    rows = []
+    for figure, fig in c["figures"].items():
+        for length, entry in fig["table"].items():
+            cellset = entry.get("stretches") or {}
+            bm = cellset.get("batch_means")
+            if not bm:
+                continue
+            rows.append(f"| {figure} | {int(length):,} | {cellset['runs']} | " + " | ".join(
+                "—" if q not in bm or q not in cellset else f"{cellset[q][0]:.2f} / {bm[q][0]:.2f}"
+                for q in batch_names) + " |")
+    if rows:
+        L.append("**The model against batch means.** r of the reported errors / r of classical "
+                 "batch means on the same stretches (16 batches, se = sd/4; "
+                 "bench/md_error_calibration), at the lengths whose batches (1,000 and 2,000 "
+                 "collisions per particle) outlast the systems' correlation times. Where the two "
+                 "agree and both miss 1, the runs' own fluctuations and their scatter disagree: "
+                 "the data, not the model.")
+        L.append("")
+        L.append("| scene | collisions per particle | runs | " + " | ".join(batch_names) + " |")
+        L.append("|---|---|---|" + "---|" * len(batch_names))
+        L += rows
+        L.append("")
     spread_names = ["nu", "T", "q", "q_coll", "T_mean", "Z", "heat_flux_wall_low"]
     rows = []
     for figure, fig in c["figures"].items():

@@ -200,6 +200,11 @@ def analyse(args):
                     e = np.array([[np.nan if r["global"][q][1] is None else r["global"][q][1]] for r in runs])
                     cell[q] = ratio(v, e, groups, rng)
                     cell["se_spread"][q] = se_spread(e)
+                    # the same runs' classical batch means (16 batches, md_error_calibration):
+                    # model-free where the batches (L/16) outlast every correlation
+                    if L >= 16000 and all((r.get("batch_means") or {}).get(q) for r in runs):
+                        b = np.array([[r["batch_means"][q]] for r in runs])
+                        cell.setdefault("batch_means", {})[q] = ratio(v, b, groups, rng)
                 entry[method] = cell
             fig["table"][str(L)] = entry
         fig["persistence"] = persistence(rows)
@@ -314,10 +319,16 @@ def main():
                      for q, v in entry.items() if isinstance(v, dict)]
             print(f"{figure}: first stretches of {L} ({entry['first']}) against later ones "
                   f"({entry['later']}), scatter ratio: " + ", ".join(parts))
+        for L, entry in fig["table"].items():
+            cell = entry.get("stretches") or {}
+            if cell.get("batch_means"):
+                parts = [f"{q} {cell[q][0]:.2f} / {v[0]:.2f}" for q, v in cell["batch_means"].items()]
+                print(f"{figure}: {L} stretches, r of the model / of batch means of {int(L) // 16}: "
+                      + ", ".join(parts))
         print(f"{figure} ({fig['seeds']} seeds): reported/actual")
         for L, entry in fig["table"].items():
             for method, cell in entry.items():
-                parts = [f"{q} {v[0]:.2f}" for q, v in cell.items() if q not in ("runs", "se_spread", "by_position")]
+                parts = [f"{q} {v[0]:.2f}" for q, v in cell.items() if q not in ("runs", "se_spread", "by_position", "batch_means")]
                 print(f"  {L:>6} {method:9s} ({cell['runs']:3d} runs): " + ", ".join(parts))
 
 

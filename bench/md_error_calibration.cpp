@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -152,6 +153,44 @@ int main(int argc, char** argv) {
           j["global"]["heat_flux_wall_low"] = estimate(r.heat_flux_wall_low);
           j["global"]["heat_flux_wall_high"] = estimate(r.heat_flux_wall_high);
           j["global"]["dissipation_rate"] = estimate(r.dissipation_rate);
+          // A model-free check of the global errors: classical batch means, the stretch cut into
+          // 16 batches, se = sd(batch values)/4. Unbiased when the batches are longer than every
+          // correlation (the calibration reads it at 16,000 and 32,000 collisions per particle,
+          // batches of 1,000 and 2,000), so it tells the errors' model from the data.
+          if (per_stretch >= 64) {
+            constexpr std::size_t batches = 16;
+            std::map<std::string, std::vector<double>> values;
+            for (std::size_t g = 0; g < batches; ++g) {
+              Collection piece = run.collection;
+              const std::size_t from = k * per_stretch + g * per_stretch / batches;
+              const std::size_t count = per_stretch / batches;
+              piece.blocks = regroup(run.collection.blocks, from, count, 4, piece.strips);
+              piece.series.clear();
+              RunFacts piece_facts;
+              for (const Block& b : piece.blocks)
+                piece_facts.collect_collisions +=
+                    static_cast<std::uint64_t>(std::llround(b.global.pair_collisions));
+              piece_facts.collisions = piece_facts.collect_collisions;
+              const RunResults pr = compute_results(run.scene, piece, piece_facts);
+              auto add = [&](const char* name, const std::optional<Estimate>& e) {
+                if (e) values[name].push_back(e->value);
+              };
+              add("T_mean", pr.T_mean);
+              add("Z", pr.Z);
+              add("pressure", pr.pressure);
+              add("collision_rate", pr.collision_rate);
+              add("heat_flux_wall_low", pr.heat_flux_wall_low);
+              add("heat_flux_wall_high", pr.heat_flux_wall_high);
+              add("dissipation_rate", pr.dissipation_rate);
+            }
+            for (const auto& [name, v] : values) {
+              if (v.size() != batches) continue;
+              double mean = 0.0, ss = 0.0;
+              for (double x : v) mean += x / double(batches);
+              for (double x : v) ss += (x - mean) * (x - mean);
+              j["batch_means"][name] = std::sqrt(ss / double(batches - 1) / double(batches));
+            }
+          }
           j["warnings"] = r.warnings;
           std::cout << j.dump() << '\n';
         }
