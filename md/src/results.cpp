@@ -220,6 +220,13 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
   out.T_mean = global("T_mean", [&](const GlobalTotals& g) {
     return 2.0 * g.kinetic_energy_time / (3.0 * N * g.duration);
   });
+  // the heat flux each wall delivers, q_x(0) and q_x(L_x) (energy per area and time)
+  auto wall_low = [&](const GlobalTotals& g) {
+    return g.wall_energy[0] / (area * g.duration) * Lx * Lx * Lx;
+  };
+  auto wall_high = [&](const GlobalTotals& g) {
+    return -g.wall_energy[1] / (area * g.duration) * Lx * Lx * Lx;
+  };
   if (scene.walls) {
     out.x_cm =
         global("x_cm", [&](const GlobalTotals& g) { return g.x_sum_time / (N * g.duration) / Lx; });
@@ -233,12 +240,6 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
     // 1.00, 1.10 → 1.00; Fig. 8c 1.22 → 1.14, 1.17 → 1.08; from 8,000 on, changes within ±0.04.
     // (Sharing it with the strips' q as well made the errors too large at 8,000: Fig. 2's hot
     // wall 1.30.)
-    auto wall_low = [&](const GlobalTotals& g) {
-      return g.wall_energy[0] / (area * g.duration) * Lx * Lx * Lx;
-    };
-    auto wall_high = [&](const GlobalTotals& g) {
-      return -g.wall_energy[1] / (area * g.duration) * Lx * Lx * Lx;
-    };
     const std::vector<double> wall_errors =
         errors_of({pseudo_values(B, [&](long without) { return wall_low(sums.global(without)); }),
                    pseudo_values(B, [&](long without) { return wall_high(sums.global(without)); })},
@@ -310,7 +311,9 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
   }
   if (!q.strips()) return out;
   auto duration = [&](long without) { return sums.global(without).duration; };
-  auto column = [&](const std::string& name, auto&& f) {
+  // `warn`: whether the fit's warnings reach the run's (not for a column whose reported errors
+  // come from another series)
+  auto column = [&](const std::string& name, auto&& f, bool warn = true) {
     ProfileColumn c;
     c.name = name;
     std::vector<std::vector<double>> series;
@@ -318,7 +321,8 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
       c.value.push_back(f(-1L, s));
       series.push_back(pseudo_values(B, [&](long without) { return f(without, s); }));
     }
-    c.error = errors_of(series, name, block_length, out.warnings);
+    std::vector<std::string> unused;
+    c.error = errors_of(series, name, block_length, warn ? out.warnings : unused);
     std::vector<std::vector<double>> reported;
     for (std::size_t s : strips.reported()) reported.push_back(std::move(series[s]));
     if (const double independent = independent_count(reported); independent >= 1.0)
@@ -352,7 +356,6 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
     });
   }
   if (q.q) {
-    column("q", [&](long b, int s) { return kinetic(b, s) + collisional(b, s); });
     // q's standard error from the energy balance (eq 18). In a steady state the energy that
     // crosses the plane x in a time t is what the cold wall delivered less what was dissipated in
     // [0, x], up to the change of the energy held in [0, x] (bounded): so a strip's flux and
@@ -369,11 +372,14 @@ RunResults compute_results(const Scene& scene, const Collection& collection,
     // on the particles in [0, x] is not bounded), and γ measured unless e = 1.
     const bool fixed_walls =
         scene.walls && scene.wall_reach[0] == 0.0 && scene.wall_reach[1] == 0.0;
-    if (fixed_walls && scene.gravity == 0.0 && (q.gamma || scene.restitution == 1.0)) {
+    const bool balance_errors =
+        fixed_walls && scene.gravity == 0.0 && (q.gamma || scene.restitution == 1.0);
+    column(
+        "q", [&](long b, int s) { return kinetic(b, s) + collisional(b, s); }, !balance_errors);
+    if (balance_errors) {
       const double h = w / Lx;
       auto balance = [&](long b, int s) {  // q_wall_low − ∫₀^{x_s} γ dx (eq 18), x_s the centre
-        const GlobalTotals& g = sums.global(b);
-        double flux = g.wall_energy[0] / (area * g.duration) * L3;
+        double flux = wall_low(sums.global(b));
         if (q.gamma) {
           for (int k = 0; k < s; ++k) flux -= h * dissipation(b, k);
           flux -= 0.5 * h * dissipation(b, s);
