@@ -1,6 +1,8 @@
 # bench/: benchmarks (Google Benchmark) and the scripts that compare against peers. Speed goals are
 # met here, never in timed unit tests.
 
+find_package(GSL 2 REQUIRED)  # md_error_calibration: batch means (gsl_stats_sd)
+
 # The md engine's speed on the paper's systems (docs/md.md): a dedicated timing binary with its
 # own medians, since one measurement is seconds of simulation.
 add_executable(knudsen_md_speed md_speed.cpp)
@@ -44,5 +46,5 @@ target_link_libraries(bvp_sweep PRIVATE knudsen::conduction knudsen_warnings)
 # The MD's reported standard errors for runs of several lengths cut from long run files, against
 # independent seeds (bench/calibrate_errors.py; docs/accuracy-vs-time.md, section 3).
 add_executable(md_error_calibration md_error_calibration.cpp)
-target_link_libraries(md_error_calibration PRIVATE knudsen::md nlohmann_json::nlohmann_json
+target_link_libraries(md_error_calibration PRIVATE knudsen::md nlohmann_json::nlohmann_json GSL::gsl
                                                    knudsen_warnings)

@@ -21,8 +21,10 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <gsl/gsl_statistics_double.h>
 #include <nlohmann/json.hpp>
 
 #include "knudsen/md/output.hpp"
@@ -49,6 +51,26 @@ std::vector<Block> regroup(const std::vector<Block>& blocks, std::size_t from, s
     }
   }
   return out;
+}
+
+// what compute_results needs to know of the run that `blocks` make up
+RunFacts facts_of(const std::vector<Block>& blocks) {
+  RunFacts facts;
+  for (const Block& b : blocks)
+    facts.collect_collisions += static_cast<std::uint64_t>(std::llround(b.global.pair_collisions));
+  facts.collisions = facts.collect_collisions;
+  return facts;
+}
+
+// the global quantities the calibration checks, by name
+std::vector<std::pair<const char*, const std::optional<Estimate>*>> globals(const RunResults& r) {
+  return {{"T_mean", &r.T_mean},
+          {"Z", &r.Z},
+          {"pressure", &r.pressure},
+          {"collision_rate", &r.collision_rate},
+          {"heat_flux_wall_low", &r.heat_flux_wall_low},
+          {"heat_flux_wall_high", &r.heat_flux_wall_high},
+          {"dissipation_rate", &r.dissipation_rate}};
 }
 
 nlohmann::json estimate(const std::optional<Estimate>& e) {
@@ -121,12 +143,7 @@ int main(int argc, char** argv) {
           Collection c = run.collection;
           c.blocks = regroup(run.collection.blocks, k * per_stretch, per_stretch,
                              std::min(per_stretch, blocks_per_run), c.strips);
-          RunFacts facts;
-          for (const Block& b : c.blocks)
-            facts.collect_collisions +=
-                static_cast<std::uint64_t>(std::llround(b.global.pair_collisions));
-          facts.collisions = facts.collect_collisions;
-          const RunResults r = compute_results(run.scene, c, facts);
+          const RunResults r = compute_results(run.scene, c, facts_of(c.blocks));
           nlohmann::json j;
           if (!csv_dir.empty()) {
             const std::string stem = path.substr(path.find_last_of('/') + 1);
@@ -146,13 +163,7 @@ int main(int argc, char** argv) {
           for (const auto& column : r.strips.columns) {
             j["strips"][column.name] = {column.value, column.error};
           }
-          j["global"]["T_mean"] = estimate(r.T_mean);
-          j["global"]["Z"] = estimate(r.Z);
-          j["global"]["pressure"] = estimate(r.pressure);
-          j["global"]["collision_rate"] = estimate(r.collision_rate);
-          j["global"]["heat_flux_wall_low"] = estimate(r.heat_flux_wall_low);
-          j["global"]["heat_flux_wall_high"] = estimate(r.heat_flux_wall_high);
-          j["global"]["dissipation_rate"] = estimate(r.dissipation_rate);
+          for (const auto& [name, e] : globals(r)) j["global"][name] = estimate(*e);
           // A model-free check of the global errors: classical batch means, the stretch cut into
           // 16 batches, se = sd(batch values)/4. Unbiased when the batches are longer than every
           // correlation (the calibration reads it at 16,000 and 32,000 collisions per particle,
@@ -166,29 +177,14 @@ int main(int argc, char** argv) {
               const std::size_t count = per_stretch / batches;
               piece.blocks = regroup(run.collection.blocks, from, count, 4, piece.strips);
               piece.series.clear();
-              RunFacts piece_facts;
-              for (const Block& b : piece.blocks)
-                piece_facts.collect_collisions +=
-                    static_cast<std::uint64_t>(std::llround(b.global.pair_collisions));
-              piece_facts.collisions = piece_facts.collect_collisions;
-              const RunResults pr = compute_results(run.scene, piece, piece_facts);
-              auto add = [&](const char* name, const std::optional<Estimate>& e) {
-                if (e) values[name].push_back(e->value);
-              };
-              add("T_mean", pr.T_mean);
-              add("Z", pr.Z);
-              add("pressure", pr.pressure);
-              add("collision_rate", pr.collision_rate);
-              add("heat_flux_wall_low", pr.heat_flux_wall_low);
-              add("heat_flux_wall_high", pr.heat_flux_wall_high);
-              add("dissipation_rate", pr.dissipation_rate);
+              const RunResults pr = compute_results(run.scene, piece, facts_of(piece.blocks));
+              for (const auto& [name, e] : globals(pr))
+                if (*e) values[name].push_back((*e)->value);
             }
             for (const auto& [name, v] : values) {
               if (v.size() != batches) continue;
-              double mean = 0.0, ss = 0.0;
-              for (double x : v) mean += x / double(batches);
-              for (double x : v) ss += (x - mean) * (x - mean);
-              j["batch_means"][name] = std::sqrt(ss / double(batches - 1) / double(batches));
+              j["batch_means"][name] =
+                  gsl_stats_sd(v.data(), 1, batches) / std::sqrt(double(batches));
             }
           }
           j["warnings"] = r.warnings;
